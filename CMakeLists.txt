@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.22)
+project(armrehab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(mujoco REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Embed models/*.xml into the library so that the binary needs no data directory.
+file(GLOB ARMREHAB_MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/models/*.xml)
+set(ARMREHAB_EMBEDDED ${CMAKE_BINARY_DIR}/generated/embedded_models.cpp)
+add_custom_command(
+  OUTPUT ${ARMREHAB_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ARMREHAB_EMBEDDED} -DFILES="${ARMREHAB_MODEL_FILES}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_models.cmake
+  DEPENDS ${ARMREHAB_MODEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_models.cmake
+  COMMENT "Embedding MJCF models")
+
+# One library per layer (STYLE.md); each links only the layers below it. Sources are globbed
+# so that a new file in src/<area>/ joins its layer's library.
+function(armrehab_layer name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(armrehab_${name} STATIC ${sources} ${ARGN})
+  target_include_directories(armrehab_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
+endfunction()
+
+armrehab_layer(model ${ARMREHAB_EMBEDDED})
+target_link_libraries(armrehab_model PUBLIC mujoco::mujoco Eigen3::Eigen)
+armrehab_layer(sim)
+target_link_libraries(armrehab_sim PUBLIC armrehab_model)
+armrehab_layer(control)
+target_link_libraries(armrehab_control PUBLIC armrehab_model)
+armrehab_layer(safety)
+target_link_libraries(armrehab_safety PUBLIC armrehab_model)
+armrehab_layer(rt)
+target_link_libraries(armrehab_rt PUBLIC armrehab_safety armrehab_control armrehab_sim Threads::Threads)
+
+file(GLOB ARMREHAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/armrehab/*.cpp)
+add_executable(armrehab ${ARMREHAB_APP_SOURCES})
+target_link_libraries(armrehab PRIVATE armrehab_rt CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(armrehab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+enable_testing()
+include(GoogleTest)
+add_library(armrehab_testing STATIC tests/support/alloc_counter.cpp)
+target_include_directories(armrehab_testing PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
+target_link_libraries(armrehab_testing PUBLIC GTest::gtest)
+
+# One test program per layer: tests/<area>/*_test.cpp.
+foreach(area model sim control safety rt)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${area}/*_test.cpp)
+  if(test_sources)
+    add_executable(${area}_tests ${test_sources})
+    target_link_libraries(${area}_tests PRIVATE armrehab_rt armrehab_testing GTest::gtest_main GTest::gmock)
+    gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endforeach()
+
+add_test(NAME cli_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
+         bash ${CMAKE_SOURCE_DIR}/tests/e2e/cli_test.sh)
+
+# One benchmark program per bench/<area>_bench.cpp.
+file(GLOB ARMREHAB_BENCHES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*_bench.cpp)
+foreach(src ${ARMREHAB_BENCHES})
+  get_filename_component(bench_name ${src} NAME_WE)
+  add_executable(${bench_name} ${src})
+  target_link_libraries(${bench_name} PRIVATE armrehab_rt benchmark::benchmark)
+  set_target_properties(${bench_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endforeach()

@@ -1,0 +1,17 @@
+#pragma once
+// Sub-command registration. Each register_* adds its sub-commands and their callbacks to app.
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace armrehab::app {
+
+void register_model_commands(CLI::App& app);
+void register_bench_commands(CLI::App& app);
+
+// "a,b,c" -> numbers; throws std::invalid_argument naming the option on a non-number.
+std::vector<double> parse_list(const std::string& option, const std::string& text);
+
+}  // namespace armrehab::app

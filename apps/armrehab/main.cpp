@@ -1,0 +1,24 @@
+// armrehab command line: parsing and printing only; the work is done by the libraries.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"armrehab: control and simulation for upper-limb rehabilitation robots"};
+  app.require_subcommand(1);
+  armrehab::app::register_model_commands(app);
+  armrehab::app::register_bench_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "armrehab: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,83 @@
+#pragma once
+// Controller-side model of a robot (or of the subject's own arm, for a virtual subject's internal
+// model): kinematics, Jacobians, gravity and mass matrix in actuated coordinates, computed by MuJoCo
+// on a robot-only model compiled from the same MJCF as the plant.
+//
+// Actuated coordinates q (n) map to MuJoCo's dofs by a constant matrix: qpos = T q, dqpos = T dq.
+// It is the identity for the ABLE and the arm; on the EMU, q2 is link 3's absolute angle while
+// MuJoCo's emu_q2rel is relative to link 2, so emu_q2rel = q2 - q1. Hence
+//   J = J_mj T,   g = T' g_mj,   M = T' M_mj T.
+// Passive joints (the EMU's spherical wrist) are set from measurements and are not actuated.
+
+#include <string>
+#include <vector>
+
+#include "armrehab/model/mjcf.hpp"
+#include "armrehab/model/scene.hpp"
+#include "armrehab/model/types.hpp"
+
+namespace armrehab::model {
+
+enum class ChainKind { kAble, kEmu, kArm };
+const char* to_string(ChainKind kind);
+
+// Identification errors of a controller-side model: every moving body's mass is scaled by
+// mass_scale and its centre of mass moved by com_offset (in the body frame).
+struct ModelErrors {
+  double mass_scale = 1.0;
+  Vec3 com_offset = Vec3::Zero();  // [m]
+};
+
+// Constant after build_robot_model().
+struct RobotModel {
+  ChainKind kind = ChainKind::kAble;
+  int n = 0;                       // actuated coordinates
+  int n_passive = 0;               // passive measured joints (EMU wrist: 3)
+  MjModelPtr mj;                   // robot-only MuJoCo model
+  Eigen::MatrixXd T;               // MuJoCo dofs from actuated rates (nv x n)
+  std::vector<int> passive_dof;    // MuJoCo dof of each passive joint (n_passive)
+  std::vector<std::string> joint_names;  // actuated coordinate names (n)
+  VecN q_min, q_max;               // position limits [rad] (n)
+  VecN tau_max;                    // actuator torque limits [N m] (n); +inf for the arm
+  VecN coulomb;                    // Coulomb friction torque [N m] (n)
+  VecN viscous;                    // viscous friction [N m s/rad] (n)
+  VecN armature;                   // reflected rotor inertia on the diagonal [kg m^2] (n)
+  int site_ee = -1;                // end-effector site: ABLE rod tip, EMU wrist centre, arm wrist
+  int site_shoulder = -1;          // shoulder centre (ABLE, arm)
+  int site_elbow = -1;             // elbow centre (ABLE, arm)
+  int site_wrist = -1;             // wrist centre
+};
+
+// Per-model scratch and results; sized once by make_data(), never reallocated.
+struct RobotData {
+  MjDataPtr mj;
+  VecN q;                  // configuration last set [rad] (n)
+  VecN qp;                 // passive joint angles last set [rad] (n_passive)
+  Vec3 p;                  // frame position from frame_position() [m]
+  Mat3N J;                 // translational Jacobian from frame_jacobian() [m/rad] (3 x n)
+  VecN g;                  // gravity torque from gravity() [N m] (n)
+  MatN M;                  // joint-space inertia from mass_matrix() [kg m^2] (n x n)
+  std::vector<double> jac_buf;  // 3 x nv scratch
+  std::vector<double> vec_buf;  // nv scratch
+  std::vector<double> mass_buf;  // nv x nv scratch
+};
+
+// Compiles the chain from the scene's templates. The arm chain uses the scene's anthropometrics.
+RobotModel build_robot_model(ChainKind kind, const SceneSpec& spec, const ModelErrors& errors = {});
+RobotData make_data(const RobotModel& model);
+
+// Sets q (and the passive angles, if the model has any) and computes positions and inertias.
+void set_configuration(const RobotModel& model, RobotData& data, const VecN& q);
+void set_passive(const RobotModel& model, RobotData& data, const VecN& qp);
+
+// After set_configuration(): a site's world position, its Jacobian d p / d q, the torque that
+// holds the chain against gravity, and the joint-space inertia. Each writes its field and returns it.
+const Vec3& frame_position(const RobotModel& model, RobotData& data, int site);
+const Mat3N& frame_jacobian(const RobotModel& model, RobotData& data, int site);
+const VecN& gravity(const RobotModel& model, RobotData& data);
+const MatN& mass_matrix(const RobotModel& model, RobotData& data);
+
+// Site id by name; throws std::invalid_argument if the model has no such site.
+int site_id(const RobotModel& model, const std::string& name);
+
+}  // namespace armrehab::model

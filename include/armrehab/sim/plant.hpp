@@ -1,0 +1,140 @@
+#pragma once
+// The simulated plant: a MuJoCo scene (robot, subject's arm, or both, coupled by compliant cuffs),
+// stepped with saturated actuator torques, and read through sensor models.
+//
+// Each step():
+//   1. positions and velocities of the current state (mj_step1);
+//   2. cuff wrenches from the 6-D spring-dampers of model::CuffParams, applied to both bodies;
+//   3. robot torques saturated to the actuator limits, arm torques as given;
+//   4. acceleration and semi-implicit Euler integration (mj_step2);
+//   5. sensors of the new state: encoders quantised to 10000 counts per motor turn times the
+//      reduction, EMU potentiometers (noisy, coarse) on all six axes, and a velocity estimate from
+//      encoder differences through a first-order low-pass filter.
+// No heap allocation in step(); deterministic for a seed.
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "armrehab/model/chain_ik.hpp"
+#include "armrehab/model/mjcf.hpp"
+#include "armrehab/model/scene.hpp"
+#include "armrehab/model/types.hpp"
+
+namespace armrehab::sim {
+
+using model::Vec4;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+struct SensorParams {
+  double encoder_counts = 10000.0;    // per motor revolution
+  double able_reduction = 40.0;       // ABLE screw-cable ratio (assumed, docs/models.md)
+  double pot_noise = deg2rad(0.10);   // potentiometer noise, standard deviation [rad]
+  double pot_resolution = deg2rad(340.0 / 4096.0);  // 12-bit over 340 degrees [rad]
+  double velocity_cutoff = 200.0;     // velocity estimate low-pass cutoff [Hz]
+};
+
+struct PlantConfig {
+  model::SceneSpec scene;
+  SensorParams sensors;
+  std::uint64_t seed = 1;
+};
+
+// Wrench that a cuff applies to the arm, in the world frame, at the arm's cuff site.
+struct CuffWrench {
+  Vec3 force = Vec3::Zero();   // [N]
+  Vec3 torque = Vec3::Zero();  // [N m]
+};
+
+// What the plant reports after each step. Robot fields have n entries (0 without a robot).
+struct PlantOutput {
+  double t = 0;                // simulated time [s]
+  VecN q_enc;                  // encoder joint angles, quantised [rad]
+  VecN dq;                     // velocity estimate [rad/s]
+  Vec6 q_pot = Vec6::Zero();   // EMU potentiometers: q0, q1, q2, wrist 1..3 [rad]
+  Vec3 q_wrist = Vec3::Zero(); // EMU passive wrist angles, true [rad]
+  VecN q_true;                 // robot joint angles, true [rad]
+  VecN dq_true;                // robot joint velocities, true [rad/s]
+  VecN tau;                    // robot torque applied after saturation [N m]
+  Vec4 q_arm = Vec4::Zero();   // arm joint angles, true [rad]
+  Vec4 dq_arm = Vec4::Zero();  // arm joint velocities, true [rad/s]
+  std::array<CuffWrench, 2> cuff{};  // ABLE: upper arm, forearm; EMU: splint in [0]
+  int n_cuffs = 0;
+  Vec3 p_ee = Vec3::Zero();    // robot end effector (ABLE rod tip, EMU wrist centre), world [m]
+  Vec3 p_wrist = Vec3::Zero(); // subject's wrist centre, world [m]
+};
+
+enum class StepStatus { kOk, kNonFiniteInput, kSimulationWarning };
+
+class Plant {
+ public:
+  explicit Plant(const PlantConfig& config);
+
+  int n_robot() const { return n_; }
+  bool has_arm() const { return has_arm_; }
+  double dt() const { return model_->opt.timestep; }
+  const PlantConfig& config() const { return config_; }
+  const VecN& torque_limit() const { return tau_max_; }
+
+  // Arm posture q_arm and the robot placed to match it: ABLE joints equal to the arm's, EMU by
+  // inverse kinematics of the wrist and its passive wrist aligned with the forearm. Velocities
+  // zero, sensors and filters reset, time zero. Throws std::invalid_argument when the robot cannot
+  // take that posture.
+  void reset_aligned(const Vec4& q_arm);
+  // Explicit state: robot joints (n), EMU passive wrist, arm.
+  void reset(const VecN& q_robot, const Vec3& q_wrist, const Vec4& q_arm);
+
+  // Advances one time step. Non-finite torques are replaced by zero and reported.
+  StepStatus step(const VecN& tau_robot, const Vec4& tau_arm);
+  const PlantOutput& output() const { return out_; }
+
+  // Counts since reset.
+  long non_finite_inputs() const { return non_finite_inputs_; }
+  long saturated_steps() const { return saturated_steps_; }
+
+  const mjModel* model() const { return model_.get(); }
+  mjData* data() { return data_.get(); }
+
+ private:
+  struct Cuff {
+    int robot_site = -1, arm_site = -1, robot_body = -1, arm_body = -1;
+    model::CuffParams params;
+  };
+  void read_robot_state(VecN& q, VecN& dq) const;
+  void write_robot_state(const VecN& q);
+  void apply_cuffs();
+  void sense(bool reset_filters);
+  double gaussian();
+
+  PlantConfig config_;
+  model::MjModelPtr model_;
+  model::MjDataPtr data_;
+  int n_ = 0;
+  bool has_arm_ = false;
+  bool is_emu_ = false;
+  std::array<int, kMaxDof> robot_qadr_{};   // qpos address of each robot coordinate's joint
+  int emu_q2rel_adr_ = -1;                  // EMU: relative joint of link 3
+  std::array<int, 3> wrist_qadr_{};         // EMU passive wrist
+  std::array<int, 4> arm_qadr_{};
+  std::array<int, kMaxDof> robot_act_{};
+  std::array<int, 4> arm_act_{};
+  int site_ee_ = -1, site_wrist_ = -1, body_emu_mount_ = -1;
+  std::vector<Cuff> cuffs_;
+  using RowJac = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>;
+  using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  std::vector<double> jac_r_, jac_a_;  // 6 x nv site Jacobians [translation; rotation]
+  VecN tau_max_;
+  VecN enc_resolution_;
+  VecN q_enc_prev_;
+  double velocity_alpha_ = 1.0;
+  std::mt19937_64 rng_;
+  long non_finite_inputs_ = 0;
+  long saturated_steps_ = 0;
+  PlantOutput out_;
+};
+
+// Rotation matrix R = Rz(a) Ry(b) Rx(c) decomposed into (a, b, c), b in [-pi/2, pi/2].
+Vec3 euler_zyx(const Mat3& r);
+
+}  // namespace armrehab::sim

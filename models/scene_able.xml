@@ -1,0 +1,4 @@
+<mujoco model="able">
+  <include file="common.xml"/>
+  <include file="able.xml"/>
+</mujoco>

@@ -1,0 +1,4 @@
+<mujoco model="arm">
+  <include file="common.xml"/>
+  <include file="arm.xml"/>
+</mujoco>

@@ -1,0 +1,4 @@
+<mujoco model="emu">
+  <include file="common.xml"/>
+  <include file="emu.xml"/>
+</mujoco>

@@ -1,0 +1,2 @@
+// Layer control: see include/armrehab/control/.
+namespace armrehab::control {}

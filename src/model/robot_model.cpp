@@ -1,0 +1,222 @@
+#include "armrehab/model/robot_model.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace armrehab::model {
+namespace {
+
+int find(const mjModel* m, mjtObj type, const std::string& name) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) throw std::invalid_argument("model " + std::string(m->names) + " has no " + name);
+  return id;
+}
+
+void add_joint(RobotModel& r, const std::string& name, int col) {
+  const mjModel* m = r.mj.get();
+  const int j = find(m, mjOBJ_JOINT, name);
+  r.T(m->jnt_dofadr[j], col) = 1.0;
+  r.joint_names.push_back(name);
+  r.q_min[col] = m->jnt_range[2 * j];
+  r.q_max[col] = m->jnt_range[2 * j + 1];
+  r.coulomb[col] = m->dof_frictionloss[m->jnt_dofadr[j]];
+  r.viscous[col] = m->dof_damping[m->jnt_dofadr[j]];
+  r.armature[col] = m->dof_armature[m->jnt_dofadr[j]];
+}
+
+void read_torque_limit(RobotModel& r, const std::string& actuator, int col) {
+  const mjModel* m = r.mj.get();
+  const int a = find(m, mjOBJ_ACTUATOR, actuator);
+  r.tau_max[col] = m->actuator_ctrllimited[a] ? m->actuator_ctrlrange[2 * a + 1]
+                                              : std::numeric_limits<double>::infinity();
+}
+
+void apply_errors(mjModel* m, const ModelErrors& e) {
+  if (!(e.mass_scale > 0.0 && std::isfinite(e.mass_scale)) || !e.com_offset.allFinite()) {
+    throw std::invalid_argument("model errors: mass_scale must be finite and > 0");
+  }
+  for (int b = 1; b < m->nbody; ++b) {
+    if (m->body_mass[b] < 1e-4) continue;  // leave massless helpers (rotor discs) alone
+    m->body_mass[b] *= e.mass_scale;
+    for (int k = 0; k < 3; ++k) {
+      m->body_inertia[3 * b + k] *= e.mass_scale;
+      m->body_ipos[3 * b + k] += e.com_offset[k];
+    }
+  }
+}
+
+}  // namespace
+
+const char* to_string(ChainKind kind) {
+  switch (kind) {
+    case ChainKind::kAble: return "able";
+    case ChainKind::kEmu: return "emu";
+    case ChainKind::kArm: return "arm";
+  }
+  return "arm";
+}
+
+RobotModel build_robot_model(ChainKind kind, const SceneSpec& spec, const ModelErrors& errors) {
+  RobotModel r;
+  r.kind = kind;
+  const RobotKind robot = kind == ChainKind::kAble  ? RobotKind::kAble
+                          : kind == ChainKind::kEmu ? RobotKind::kEmu
+                                                    : RobotKind::kNone;
+  r.mj = compile_robot_only(robot, spec);
+  mjModel* m = r.mj.get();
+  r.n = kind == ChainKind::kEmu ? 3 : 4;
+  r.T = Eigen::MatrixXd::Zero(m->nv, r.n);
+  r.q_min = r.q_max = r.tau_max = r.coulomb = r.viscous = r.armature = VecN::Zero(r.n);
+
+  if (kind == ChainKind::kAble) {
+    for (int i = 0; i < 4; ++i) {
+      const std::string name = "able_j" + std::to_string(i + 1);
+      add_joint(r, name, i);
+      read_torque_limit(r, name, i);
+    }
+    r.site_ee = find(m, mjOBJ_SITE, "able_ee");
+    r.site_shoulder = find(m, mjOBJ_SITE, "able_shoulder");
+    r.site_elbow = find(m, mjOBJ_SITE, "able_elbow");
+    r.site_wrist = find(m, mjOBJ_SITE, "able_wrist");
+  } else if (kind == ChainKind::kArm) {
+    const char* names[4] = {"arm_sh_abd", "arm_sh_flex", "arm_sh_rot", "arm_elbow"};
+    for (int i = 0; i < 4; ++i) {
+      add_joint(r, names[i], i);
+      r.tau_max[i] = std::numeric_limits<double>::infinity();
+    }
+    r.site_ee = find(m, mjOBJ_SITE, "arm_wrist");
+    r.site_shoulder = find(m, mjOBJ_SITE, "arm_shoulder");
+    r.site_elbow = find(m, mjOBJ_SITE, "arm_elbow");
+    r.site_wrist = r.site_ee;
+  } else {
+    add_joint(r, "emu_q0", 0);
+    add_joint(r, "emu_q1", 1);
+    // q2 is absolute: emu_q1 and emu_q2rel both move with it, emu_q2rel against q1.
+    const int j2 = find(m, mjOBJ_JOINT, "emu_q2rel");
+    r.T(m->jnt_dofadr[j2], 1) = -1.0;
+    r.T(m->jnt_dofadr[j2], 2) = 1.0;
+    r.joint_names.push_back("emu_q2");
+    const int t = find(m, mjOBJ_TENDON, "emu_q2");
+    r.q_min[2] = m->tendon_range[2 * t];
+    r.q_max[2] = m->tendon_range[2 * t + 1];
+    r.coulomb[2] = m->tendon_frictionloss[t];
+    r.viscous[2] = m->tendon_damping[t];
+    r.armature[2] = 0.0;  // the q2 rotor is the emu_rotor2 body
+    for (int i = 0; i < 3; ++i) read_torque_limit(r, "emu_q" + std::to_string(i), i);
+    for (const char* w : {"emu_w1", "emu_w2", "emu_w3"}) {
+      r.passive_dof.push_back(m->jnt_dofadr[find(m, mjOBJ_JOINT, w)]);
+    }
+    r.n_passive = 3;
+    r.site_ee = find(m, mjOBJ_SITE, "emu_ee");
+    r.site_wrist = r.site_ee;
+  }
+  apply_errors(m, errors);
+  // Recompute the constants that derive from the (possibly perturbed) masses.
+  MjDataPtr scratch(mj_makeData(m));
+  mj_setConst(m, scratch.get());
+  return r;
+}
+
+RobotData make_data(const RobotModel& model) {
+  RobotData d;
+  const mjModel* m = model.mj.get();
+  d.mj = MjDataPtr(mj_makeData(m));
+  d.q = VecN::Zero(model.n);
+  d.qp = VecN::Zero(model.n_passive);
+  d.p.setZero();
+  d.J = Mat3N::Zero(3, model.n);
+  d.g = VecN::Zero(model.n);
+  d.M = MatN::Zero(model.n, model.n);
+  d.jac_buf.assign(3 * m->nv, 0.0);
+  d.vec_buf.assign(m->nv, 0.0);
+  d.mass_buf.assign(m->nv * m->nv, 0.0);
+  return d;
+}
+
+namespace {
+void write_qpos(const RobotModel& model, RobotData& data) {
+  const mjModel* m = model.mj.get();
+  mjData* d = data.mj.get();
+  // All chain joints are hinges, so qpos and dof indices coincide.
+  for (int v = 0; v < m->nv; ++v) {
+    double x = 0.0;
+    for (int i = 0; i < model.n; ++i) x += model.T(v, i) * data.q[i];
+    d->qpos[v] = x;
+    d->qvel[v] = 0.0;
+  }
+  for (int k = 0; k < model.n_passive; ++k) d->qpos[model.passive_dof[k]] = data.qp[k];
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_comVel(m, d);
+}
+}  // namespace
+
+void set_configuration(const RobotModel& model, RobotData& data, const VecN& q) {
+  data.q = q;
+  write_qpos(model, data);
+}
+
+void set_passive(const RobotModel& model, RobotData& data, const VecN& qp) {
+  data.qp = qp;
+  write_qpos(model, data);
+}
+
+const Vec3& frame_position(const RobotModel& model, RobotData& data, int site) {
+  (void)model;
+  const double* x = data.mj->site_xpos + 3 * site;
+  data.p = Vec3(x[0], x[1], x[2]);
+  return data.p;
+}
+
+const Mat3N& frame_jacobian(const RobotModel& model, RobotData& data, int site) {
+  const mjModel* m = model.mj.get();
+  const int nv = m->nv;
+  mj_jacSite(m, data.mj.get(), data.jac_buf.data(), nullptr, site);
+  // J = J_mj T
+  for (int r = 0; r < 3; ++r) {
+    for (int i = 0; i < model.n; ++i) {
+      double s = 0.0;
+      for (int v = 0; v < nv; ++v) s += data.jac_buf[r * nv + v] * model.T(v, i);
+      data.J(r, i) = s;
+    }
+  }
+  return data.J;
+}
+
+const VecN& gravity(const RobotModel& model, RobotData& data) {
+  const mjModel* m = model.mj.get();
+  // With zero velocity, the inverse dynamics at zero acceleration is the gravity torque.
+  mj_rne(m, data.mj.get(), 0, data.vec_buf.data());
+  for (int i = 0; i < model.n; ++i) {
+    double s = 0.0;
+    for (int v = 0; v < m->nv; ++v) s += model.T(v, i) * data.vec_buf[v];
+    data.g[i] = s;
+  }
+  return data.g;
+}
+
+const MatN& mass_matrix(const RobotModel& model, RobotData& data) {
+  const mjModel* m = model.mj.get();
+  const int nv = m->nv;
+  mj_crb(m, data.mj.get());
+  mj_fullM(m, data.mass_buf.data(), data.mj->qM);
+  // M = T' M_mj T
+  for (int i = 0; i < model.n; ++i) {
+    for (int j = 0; j < model.n; ++j) {
+      double s = 0.0;
+      for (int a = 0; a < nv; ++a) {
+        if (model.T(a, i) == 0.0) continue;
+        for (int b = 0; b < nv; ++b) s += model.T(a, i) * data.mass_buf[a * nv + b] * model.T(b, j);
+      }
+      data.M(i, j) = s;
+    }
+  }
+  return data.M;
+}
+
+int site_id(const RobotModel& model, const std::string& name) {
+  return find(model.mj.get(), mjOBJ_SITE, name);
+}
+
+}  // namespace armrehab::model

@@ -1,0 +1,2 @@
+// Layer rt: see include/armrehab/rt/.
+namespace armrehab::rt {}

@@ -1,0 +1,2 @@
+// Layer safety: see include/armrehab/safety/.
+namespace armrehab::safety {}
