@@ -12,8 +12,9 @@
       <body name="emu_yaw">
         <joint name="emu_q0" type="hinge" axis="0 0 1" range="-45 45"
                armature="0.0213" damping="0.02" frictionloss="0.10"/>
-        <!-- Yaw stage carrying the q1 and q2 motors near the axis. -->
-        <inertial pos="0.02 0 0" mass="6.0" diaginertia="0.04 0.04 0.03"/>
+        <!-- Yaw stage carrying the q1 and q2 motors near the axis. Its izz is 0.03 less the
+             0.01065 that the emu_rotor2 disc adds about the vertical axis. -->
+        <inertial pos="0.02 0 0" mass="6.0" diaginertia="0.04 0.04 0.01935"/>
         <geom type="box" size="0.06 0.08 0.05" rgba="0.3 0.3 0.35 1" mass="0"/>
         <body name="emu_link2" pos="-0.056 0 0">
           <joint name="emu_q1" type="hinge" axis="0 -1 0" range="-15 70"

@@ -62,8 +62,10 @@ void validate(const SceneSpec& s) {
   require(s.robot != RobotKind::kNone || s.with_arm, "robot", 0, "a robot or an arm (got neither)");
   require(std::isfinite(s.timestep) && s.timestep >= 1e-5 && s.timestep <= 2e-3, "timestep",
           s.timestep, "[1e-5, 2e-3] s");
-  require(s.able_l_ua >= 0.2 && s.able_l_ua <= 0.45, "able_l_ua", s.able_l_ua, "[0.2, 0.45] m");
-  require(s.able_l_fa >= 0.15 && s.able_l_fa <= 0.40, "able_l_fa", s.able_l_fa, "[0.15, 0.40] m");
+  if (s.robot == RobotKind::kAble) {
+    require(s.able_l_ua >= 0.2 && s.able_l_ua <= 0.45, "able_l_ua", s.able_l_ua, "[0.2, 0.45] m");
+    require(s.able_l_fa >= 0.15 && s.able_l_fa <= 0.40, "able_l_fa", s.able_l_fa, "[0.15, 0.40] m");
+  }
   require(s.able_misalignment.allFinite() && s.able_misalignment.norm() <= 0.05,
           "|able_misalignment|", s.able_misalignment.norm(), "[0, 0.05] m");
   require(s.rod_tip.allFinite() && s.rod_tip.norm() <= 0.3, "|rod_tip|", s.rod_tip.norm(),
@@ -117,11 +119,14 @@ TemplateParams template_params(const SceneSpec& s) {
   p["cuff_fa_dist"] = mjcf_number(s.cuff_fa_fraction * a.forearm.length);
   // ABLE.
   p["able_base"] = triple(s.able_misalignment);
-  p["able_l_ua"] = mjcf_number(s.able_l_ua);
-  p["able_l_fa"] = mjcf_number(s.able_l_fa);
-  p["able_com_ua"] = mjcf_number(0.5 * s.able_l_ua);
-  p["able_com_fa"] = mjcf_number(0.5 * s.able_l_fa);
-  p["able_ee_pos"] = triple(Vec3(0, 0, -s.able_l_fa) + s.rod_tip);
+  // Unused ABLE fields of other scenes still need values: take the subject's lengths.
+  const double l_ua = s.able_l_ua > 0 ? s.able_l_ua : a.upper_arm.length;
+  const double l_fa = s.able_l_fa > 0 ? s.able_l_fa : a.forearm.length;
+  p["able_l_ua"] = mjcf_number(l_ua);
+  p["able_l_fa"] = mjcf_number(l_fa);
+  p["able_com_ua"] = mjcf_number(0.5 * l_ua);
+  p["able_com_fa"] = mjcf_number(0.5 * l_fa);
+  p["able_ee_pos"] = triple(Vec3(0, 0, -l_fa) + s.rod_tip);
   // EMU.
   p["emu_base"] = triple(s.emu_base);
   return p;

@@ -1,1 +1,282 @@
+#include "armrehab/model/robot_model.hpp"
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+
+#include "armrehab/model/scene.hpp"
+
+namespace armrehab::model {
+namespace {
+
+SceneSpec scene_for(ChainKind kind) {
+  const RobotKind robot = kind == ChainKind::kAble  ? RobotKind::kAble
+                          : kind == ChainKind::kEmu ? RobotKind::kEmu
+                                                    : RobotKind::kNone;
+  return make_scene(robot, robot == RobotKind::kNone, anthropometrics(75, 1.75));
+}
+
+// A configuration inside the model's limits, 2 degrees clear of them.
+VecN random_q(const RobotModel& rm, std::mt19937_64& rng) {
+  VecN q(rm.n);
+  for (int i = 0; i < rm.n; ++i) {
+    std::uniform_real_distribution<double> u(rm.q_min[i] + deg2rad(2), rm.q_max[i] - deg2rad(2));
+    q[i] = u(rng);
+  }
+  return q;
+}
+
+// Random passive angles for the EMU's wrist (a no-op for the other chains).
+void random_passive(const RobotModel& rm, RobotData& rd, std::mt19937_64& rng) {
+  if (rm.n_passive == 0) return;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  VecN qp(rm.n_passive);
+  for (int k = 0; k < rm.n_passive; ++k) qp[k] = u(rng);
+  set_passive(rm, rd, qp);
+}
+
+// Potential energy V = sum_b m_b g z_b from the body centres of mass (xipos), independent of
+// MuJoCo's dynamics routines. set_configuration() runs mj_kinematics.
+double potential_energy(const RobotModel& rm, RobotData& rd, const VecN& q) {
+  set_configuration(rm, rd, q);
+  const mjModel* m = rm.mj.get();
+  double v = 0.0;
+  for (int b = 1; b < m->nbody; ++b) {
+    double gdotx = 0.0;
+    for (int k = 0; k < 3; ++k) gdotx += m->opt.gravity[k] * rd.mj->xipos[3 * b + k];
+    v -= m->body_mass[b] * gdotx;
+  }
+  return v;
+}
+
+// Kinetic energy of the MuJoCo model at qpos, qvel from the body velocities,
+// T = sum_b (m_b |v_b|^2 + w_b' I_b w_b) / 2 + sum_dof armature v^2 / 2, on a fresh mjData.
+double kinetic_energy(const mjModel* m, const std::vector<double>& qpos,
+                      const std::vector<double>& qvel) {
+  MjDataPtr d(mj_makeData(m));
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] = qpos[i];
+  for (int i = 0; i < m->nv; ++i) d->qvel[i] = qvel[i];
+  mj_kinematics(m, d.get());
+  mj_comPos(m, d.get());
+  mj_comVel(m, d.get());
+  double e = 0.0;
+  for (int b = 1; b < m->nbody; ++b) {
+    mjtNum vel[6];  // [angular; linear] in the inertial frame, at the centre of mass
+    mj_objectVelocity(m, d.get(), mjOBJ_BODY, b, vel, 1);
+    for (int k = 0; k < 3; ++k) {
+      e += 0.5 * m->body_inertia[3 * b + k] * vel[k] * vel[k];
+      e += 0.5 * m->body_mass[b] * vel[3 + k] * vel[3 + k];
+    }
+  }
+  for (int v = 0; v < m->nv; ++v) e += 0.5 * m->dof_armature[v] * qvel[v] * qvel[v];
+  return e;
+}
+
+class RobotModelChain : public ::testing::TestWithParam<ChainKind> {
+ protected:
+  RobotModelChain()
+      : spec_(scene_for(GetParam())), rm_(build_robot_model(GetParam(), spec_)), rd_(make_data(rm_)) {}
+
+  std::vector<int> sites() const {
+    std::vector<int> s = {rm_.site_ee};
+    if (rm_.site_elbow >= 0) s.push_back(rm_.site_elbow);
+    return s;
+  }
+
+  SceneSpec spec_;
+  RobotModel rm_;
+  RobotData rd_;
+};
+
+TEST_P(RobotModelChain, FrameJacobianEqualsFiniteDifferencesOfFramePosition) {
+  std::mt19937_64 rng(11);
+  const double h = 1e-6;
+  for (int trial = 0; trial < 50; ++trial) {
+    random_passive(rm_, rd_, rng);
+    const VecN q = random_q(rm_, rng);
+    for (const int site : sites()) {
+      set_configuration(rm_, rd_, q);
+      const Mat3N j = frame_jacobian(rm_, rd_, site);
+      for (int c = 0; c < rm_.n; ++c) {
+        VecN qp = q, qm = q;
+        qp[c] += h;
+        qm[c] -= h;
+        set_configuration(rm_, rd_, qp);
+        const Vec3 pp = frame_position(rm_, rd_, site);
+        set_configuration(rm_, rd_, qm);
+        const Vec3 pm = frame_position(rm_, rd_, site);
+        const Vec3 fd = (pp - pm) / (2 * h);
+        for (int r = 0; r < 3; ++r) {
+          EXPECT_NEAR(j(r, c), fd[r], 1e-7) << "site " << site << " column " << c;
+        }
+      }
+    }
+  }
+}
+
+// g = dV/dq: the torque that holds the chain is the gradient of the potential energy. For the
+// EMU the passive wrist is held at its angles while q varies, as it is in gravity().
+TEST_P(RobotModelChain, GravityEqualsTheGradientOfPotentialEnergy) {
+  std::mt19937_64 rng(12);
+  const double h = 1e-6;
+  for (int trial = 0; trial < 50; ++trial) {
+    random_passive(rm_, rd_, rng);
+    const VecN q = random_q(rm_, rng);
+    set_configuration(rm_, rd_, q);
+    const VecN g = gravity(rm_, rd_);
+    for (int c = 0; c < rm_.n; ++c) {
+      VecN qp = q, qm = q;
+      qp[c] += h;
+      qm[c] -= h;
+      const double dv = (potential_energy(rm_, rd_, qp) - potential_energy(rm_, rd_, qm)) / (2 * h);
+      EXPECT_NEAR(g[c], dv, 1e-6) << "trial " << trial << " column " << c;
+    }
+  }
+}
+
+TEST_P(RobotModelChain, GravityIsNotAllZeroAwayFromTheHangingPosture) {
+  std::mt19937_64 rng(13);
+  set_configuration(rm_, rd_, random_q(rm_, rng));
+  EXPECT_GT(gravity(rm_, rd_).norm(), 0.1);
+}
+
+TEST_P(RobotModelChain, MassMatrixIsSymmetricPositiveDefinite) {
+  std::mt19937_64 rng(14);
+  for (int trial = 0; trial < 50; ++trial) {
+    random_passive(rm_, rd_, rng);
+    set_configuration(rm_, rd_, random_q(rm_, rng));
+    const Eigen::MatrixXd mm = mass_matrix(rm_, rd_);
+    ASSERT_EQ(mm.rows(), rm_.n);
+    EXPECT_LT((mm - mm.transpose()).norm(), 1e-12 * mm.norm());
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(mm);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 1e-4) << mm;
+  }
+}
+
+// 0.5 dq' M dq equals the kinetic energy of all bodies (and rotor armatures) moving with
+// qvel = T dq, computed from body velocities on a separate mjData. Checks M = T' M_mj T.
+TEST_P(RobotModelChain, MassMatrixGivesTheKineticEnergyOfTheBodies) {
+  std::mt19937_64 rng(15);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  const mjModel* m = rm_.mj.get();
+  for (int trial = 0; trial < 50; ++trial) {
+    random_passive(rm_, rd_, rng);
+    const VecN q = random_q(rm_, rng);
+    set_configuration(rm_, rd_, q);
+    const Eigen::MatrixXd mm = mass_matrix(rm_, rd_);
+    Eigen::VectorXd dq(rm_.n);
+    for (int i = 0; i < rm_.n; ++i) dq[i] = nd(rng);
+    const Eigen::VectorXd v = rm_.T * dq;
+    const std::vector<double> qpos(rd_.mj->qpos, rd_.mj->qpos + m->nq);
+    const std::vector<double> qvel(v.data(), v.data() + v.size());
+    const double expected = kinetic_energy(m, qpos, qvel);
+    EXPECT_NEAR(0.5 * dq.dot(mm * dq), expected, 1e-10 * (1.0 + expected)) << "trial " << trial;
+  }
+}
+
+TEST_P(RobotModelChain, MassScaleOfModelErrorsScalesGravity) {
+  ModelErrors errors;
+  errors.mass_scale = 1.1;
+  const RobotModel heavy = build_robot_model(GetParam(), spec_, errors);
+  RobotData hd = make_data(heavy);
+  std::mt19937_64 rng(16);
+  for (int trial = 0; trial < 20; ++trial) {
+    const VecN q = random_q(rm_, rng);
+    set_configuration(rm_, rd_, q);
+    set_configuration(heavy, hd, q);
+    const VecN g = gravity(rm_, rd_);
+    const VecN gh = gravity(heavy, hd);
+    // The EMU's 1e-6 kg rotor disc is left unscaled: at most 1e-6 kg * 9.81 * 1 m * 0.1.
+    for (int i = 0; i < rm_.n; ++i) EXPECT_NEAR(gh[i], 1.1 * g[i], 1e-6) << "joint " << i;
+  }
+}
+
+TEST_P(RobotModelChain, ComOffsetOfModelErrorsChangesGravity) {
+  ModelErrors errors;
+  errors.com_offset = Vec3(0.01, 0.0, -0.01);
+  const RobotModel shifted = build_robot_model(GetParam(), spec_, errors);
+  RobotData sd = make_data(shifted);
+  std::mt19937_64 rng(17);
+  const VecN q = random_q(rm_, rng);
+  set_configuration(rm_, rd_, q);
+  set_configuration(shifted, sd, q);
+  EXPECT_GT((gravity(shifted, sd) - gravity(rm_, rd_)).norm(), 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Chains, RobotModelChain,
+                         ::testing::Values(ChainKind::kAble, ChainKind::kEmu, ChainKind::kArm),
+                         [](const ::testing::TestParamInfo<ChainKind>& info) {
+                           return std::string(to_string(info.param));
+                         });
+
+TEST(RobotModel, RejectsNonPositiveMassScale) {
+  const SceneSpec spec = scene_for(ChainKind::kAble);
+  ModelErrors errors;
+  errors.mass_scale = 0.0;
+  EXPECT_THROW(build_robot_model(ChainKind::kAble, spec, errors), std::invalid_argument);
+  errors.mass_scale = std::nan("");
+  EXPECT_THROW(build_robot_model(ChainKind::kAble, spec, errors), std::invalid_argument);
+}
+
+TEST(RobotModel, AbleTorqueLimitsAreReadFromTheMjcf) {
+  const RobotModel rm = build_robot_model(ChainKind::kAble, scene_for(ChainKind::kAble));
+  ASSERT_EQ(rm.n, 4);
+  EXPECT_DOUBLE_EQ(rm.tau_max[0], 18.0);
+  EXPECT_DOUBLE_EQ(rm.tau_max[1], 18.0);
+  EXPECT_DOUBLE_EQ(rm.tau_max[2], 13.0);
+  EXPECT_DOUBLE_EQ(rm.tau_max[3], 13.0);
+}
+
+TEST(RobotModel, EmuTorqueLimitsArePeakTorqueOnEveryAxis) {
+  const RobotModel rm = build_robot_model(ChainKind::kEmu, scene_for(ChainKind::kEmu));
+  ASSERT_EQ(rm.n, 3);
+  EXPECT_EQ(rm.n_passive, 3);
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(rm.tau_max[i], 48.5);
+}
+
+TEST(RobotModel, ArmHasNoTorqueLimit) {
+  const RobotModel rm = build_robot_model(ChainKind::kArm, scene_for(ChainKind::kArm));
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(std::isinf(rm.tau_max[i]));
+}
+
+TEST(RobotModel, AbleShoulderAxesSpan110DegreesAndElbow130) {
+  const RobotModel rm = build_robot_model(ChainKind::kAble, scene_for(ChainKind::kAble));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(rad2deg(rm.q_max[i] - rm.q_min[i]), 110.0, 1e-9);
+  EXPECT_NEAR(rad2deg(rm.q_max[3] - rm.q_min[3]), 130.0, 1e-9);
+  // The elbow flexes from straight.
+  EXPECT_NEAR(rm.q_min[3], 0.0, 1e-12);
+}
+
+TEST(RobotModel, EmuLimitsAreTheActuatedCoordinateRanges) {
+  const RobotModel rm = build_robot_model(ChainKind::kEmu, scene_for(ChainKind::kEmu));
+  const double lo[3] = {-45, -15, 0}, hi[3] = {45, 70, 95};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(rad2deg(rm.q_min[i]), lo[i], 1e-9) << "q" << i;
+    EXPECT_NEAR(rad2deg(rm.q_max[i]), hi[i], 1e-9) << "q" << i;
+  }
+}
+
+// q2 is link 3's absolute angle: emu_q2rel = q2 - q1, and emu_q1 moves with q1 alone.
+TEST(RobotModel, EmuMapsAbsoluteLinkAngleToTheRelativeJoint) {
+  const RobotModel rm = build_robot_model(ChainKind::kEmu, scene_for(ChainKind::kEmu));
+  RobotData rd = make_data(rm);
+  const mjModel* m = rm.mj.get();
+  set_configuration(rm, rd, VecN(Vec3(0.1, 0.3, 0.7)));
+  const int q1 = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "emu_q1")];
+  const int q2rel = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "emu_q2rel")];
+  EXPECT_DOUBLE_EQ(rd.mj->qpos[q1], 0.3);
+  EXPECT_NEAR(rd.mj->qpos[q2rel], 0.4, 1e-15);
+}
+
+TEST(RobotModel, SiteIdThrowsForAnUnknownSite) {
+  const RobotModel rm = build_robot_model(ChainKind::kArm, scene_for(ChainKind::kArm));
+  EXPECT_EQ(site_id(rm, "arm_wrist"), rm.site_wrist);
+  EXPECT_THROW(site_id(rm, "no_such_site"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace armrehab::model

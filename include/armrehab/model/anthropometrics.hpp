@@ -33,7 +33,9 @@ struct SegmentFractions {
 };
 inline constexpr SegmentFractions kUpperArmFractions{0.028, 0.186, 0.436, 0.322, 0.158};
 inline constexpr SegmentFractions kForearmFractions{0.016, 0.146, 0.430, 0.303, 0.121};
-inline constexpr SegmentFractions kHandFractions{0.006, 0.108, 0.506, 0.297, 0.401};
+// The hand's longitudinal radius: de Leva's longitudinal-to-sagittal ratio (0.401 / 0.628) times
+// Winter's transverse radius, since de Leva's 0.401 refers to his shorter hand length.
+inline constexpr SegmentFractions kHandFractions{0.006, 0.108, 0.506, 0.297, 0.297 * 0.401 / 0.628};
 
 // A subject's right arm from body mass [kg] and height [m]. Throws std::invalid_argument unless
 // 20 <= body_mass <= 250 and 1.0 <= height <= 2.3.

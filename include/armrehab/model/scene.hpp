@@ -16,8 +16,8 @@ const char* to_string(RobotKind kind);
 // "able", "emu" or "none"; throws std::invalid_argument otherwise.
 RobotKind robot_kind_from_string(const std::string& name);
 
-// A compliant strap between a robot site and an arm site: a 6-D spring-damper in the robot
-// site's frame. F = k_lin (p_R - p_A) + d_lin (v_R - v_A) acts on the arm (its opposite on the
+// A compliant strap between a robot site and an arm site: a 6-D spring-damper with scalar
+// (isotropic) gains, so that its frame does not matter. F = k_lin (p_R - p_A) + d_lin (v_R - v_A) acts on the arm (its opposite on the
 // robot), and likewise the torque from the rotation vector between the two frames.
 struct CuffParams {
   double k_lin = 2000.0;  // translational stiffness [N/m]
@@ -42,7 +42,7 @@ struct SceneSpec {
   Vec3 rod_tip = Vec3(0.10, 0.0, -0.08);
 
   // EMU base origin (q0 axis at q1 height) in the world frame, i.e. from the shoulder [m].
-  Vec3 emu_base = Vec3(0.80, 0.0, -0.45);
+  Vec3 emu_base = Vec3(0.90, 0.0, -0.25);
 
   // Cuff sites along each segment, as fractions of the segment length from the proximal joint.
   double cuff_ua_fraction = 0.6;

@@ -61,6 +61,8 @@ struct PlantOutput {
   Vec4 dq_arm = Vec4::Zero();  // arm joint velocities, true [rad/s]
   std::array<CuffWrench, 2> cuff{};  // ABLE: upper arm, forearm; EMU: splint in [0]
   int n_cuffs = 0;
+  // Positions at the start of the last step (one dt before t; exact after a reset) and the cuff
+  // wrenches applied during it.
   Vec3 p_ee = Vec3::Zero();    // robot end effector (ABLE rod tip, EMU wrist centre), world [m]
   Vec3 p_wrist = Vec3::Zero(); // subject's wrist centre, world [m]
 };
