@@ -1,9 +1,12 @@
-// armrehab bench sim
+// armrehab bench sim | jitter
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "armrehab/rt/jitter.hpp"
 #include "armrehab/sim/step_benchmark.hpp"
 #include "commands.hpp"
 
@@ -30,6 +33,30 @@ void bench_sim(long steps, bool json) {
   }
 }
 
+// Lateness of a paced loop thread: percentiles and overruns, warnings for refused privileges.
+void bench_jitter(double rate_hz, double seconds, bool fifo, std::int64_t spin_us, bool json) {
+  const rt::JitterResult r = rt::measure_jitter(rate_hz, seconds, fifo, spin_us * 1000);
+  if (json) {
+    nlohmann::ordered_json out = {{"rate_hz", r.rate_hz},
+                          {"seconds", r.seconds},
+                          {"fifo", r.fifo},
+                          {"spin_us", spin_us},
+                          {"ticks", r.ticks},
+                          {"lateness_ns", {{"p50", r.p50}, {"p99", r.p99}, {"p999", r.p999}, {"max", r.max}}},
+                          {"overruns", r.overruns},
+                          {"warnings", r.warnings}};
+    std::cout << out.dump() << "\n";
+    return;
+  }
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "armrehab: warning: %s\n", w.c_str());
+  std::printf("%g Hz for %g s (%s, spin %lld us): %ld ticks, lateness p50 %lld ns, p99 %lld ns, "
+              "p99.9 %lld ns, max %lld ns, %ld overruns\n",
+              r.rate_hz, r.seconds, r.fifo ? "SCHED_FIFO" : "default scheduler",
+              static_cast<long long>(spin_us), r.ticks, static_cast<long long>(r.p50),
+              static_cast<long long>(r.p99), static_cast<long long>(r.p999),
+              static_cast<long long>(r.max), r.overruns);
+}
+
 }  // namespace
 
 void register_bench_commands(CLI::App& app) {
@@ -41,6 +68,19 @@ void register_bench_commands(CLI::App& app) {
   simc->add_option("--steps", steps, "steps timed for each")->check(CLI::Range(1000L, 100000000L));
   simc->add_flag("--json", json, "print JSON");
   simc->callback([] { bench_sim(steps, json); });
+
+  auto* jitter = bench->add_subcommand("jitter", "Lateness of a paced loop thread (Pacer + apply_realtime)");
+  static double rate_hz = 0;
+  static double seconds = 0;
+  static bool fifo = false;
+  static std::int64_t spin_us = 50;
+  static bool jitter_json = false;
+  jitter->add_option("--rate", rate_hz, "loop rate [Hz], 1 to 100000")->required();
+  jitter->add_option("--seconds", seconds, "duration [s], up to 3600")->required();
+  jitter->add_flag("--fifo", fifo, "SCHED_FIFO priority 80 and mlockall (warns if refused)");
+  jitter->add_option("--spin-us", spin_us, "busy-wait before each deadline [us]")->capture_default_str();
+  jitter->add_flag("--json", jitter_json, "print JSON");
+  jitter->callback([] { bench_jitter(rate_hz, seconds, fifo, spin_us, jitter_json); });
 }
 
 }  // namespace armrehab::app

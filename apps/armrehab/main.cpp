@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   armrehab::app::register_model_commands(app);
   armrehab::app::register_bench_commands(app);
+  armrehab::app::register_run_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

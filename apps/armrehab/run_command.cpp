@@ -1,0 +1,105 @@
+// armrehab run
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "armrehab/protocol/session.hpp"
+#include "commands.hpp"
+
+namespace armrehab::app {
+namespace {
+
+nlohmann::json to_json_vec(const VecN& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+void print_text(const protocol::SessionConfig& c, const protocol::SessionResult& r) {
+  std::printf("Session: %s, %s controller, %.1f s %s at %.0f Hz, subject %.0f kg / %.2f m\n",
+              model::to_string(c.robot), c.controller.c_str(), r.sim_time,
+              c.realtime ? "realtime" : "lockstep", r.inner_rate, c.body_mass, c.height);
+  std::printf("  wall time %.2f s (%.1fx real time), %ld ticks\n", r.wall_time,
+              r.sim_time / std::max(r.wall_time, 1e-9), r.ticks);
+  std::printf("  subject's wrist travelled %.3f m; largest cuff force %.2f N\n", r.wrist_travel,
+              r.peak_cuff_force);
+  std::printf("  peak torque / limit [N m]:");
+  for (int i = 0; i < r.peak_torque.size(); ++i) {
+    std::printf(" %.2f/%.1f", r.peak_torque[i], r.torque_limit[i]);
+  }
+  std::printf("\n  tick lateness p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n",
+              r.p50 * 1e-3, r.p99 * 1e-3, r.p999 * 1e-3, r.max * 1e-3);
+  for (const auto& e : r.events) {
+    std::printf("  safety t=%.4f s: %s -> %s (%s)\n", e.t, safety::to_string(e.from),
+                safety::to_string(e.to), safety::to_string(e.cause));
+  }
+  std::printf("  final state: %s\n", safety::to_string(r.final_state));
+}
+
+void run(const std::string& robot, const std::string& controller, double duration, bool realtime,
+         bool fifo, const std::vector<std::string>& faults, std::uint64_t seed, bool text) {
+  protocol::SessionConfig c;
+  c.robot = model::robot_kind_from_string(robot);
+  c.controller = controller;
+  c.duration = duration;
+  c.realtime = realtime;
+  c.fifo = fifo;
+  c.faults = faults;
+  c.seed = seed;
+  const protocol::SessionResult r = protocol::run_session(c);
+  if (text) {
+    print_text(c, r);
+    return;
+  }
+  nlohmann::json out;
+  out["safety_events"] = nlohmann::json::array();
+  for (const auto& e : r.events) {
+    out["safety_events"].push_back({{"time", e.t},
+                                    {"cause", safety::to_string(e.cause)},
+                                    {"state", safety::to_string(e.to)},
+                                    {"from", safety::to_string(e.from)},
+                                    {"joint", e.joint},
+                                    {"value", e.value},
+                                    {"limit", e.limit}});
+  }
+  out["final_state"] = safety::to_string(r.final_state);
+  out["peak_torque"] = to_json_vec(r.peak_torque);
+  out["torque_limit"] = to_json_vec(r.torque_limit);
+  out["lateness_ns"] = {{"p50", r.p50}, {"p99", r.p99}, {"p999", r.p999}, {"max", r.max}};
+  out["ticks"] = r.ticks;
+  out["inner_rate_hz"] = r.inner_rate;
+  out["mode"] = realtime ? "realtime" : "lockstep";
+  out["sim_time_s"] = r.sim_time;
+  out["wall_time_s"] = r.wall_time;
+  out["peak_cuff_force_n"] = r.peak_cuff_force;
+  out["wrist_travel_m"] = r.wrist_travel;
+  out["warnings"] = r.warnings;
+  std::cout << out.dump(2) << "\n";
+}
+
+}  // namespace
+
+void register_run_commands(CLI::App& app) {
+  auto* cmd = app.add_subcommand("run", "Run a session with the virtual subject attached; JSON summary");
+  static std::string robot = "emu", controller = "transparent";
+  static double duration = 2.0;
+  static bool realtime = false, fifo = false;
+  static std::vector<std::string> faults;
+  static std::uint64_t seed = 1;
+  cmd->add_option("--robot", robot, "emu or able")->required();
+  cmd->add_option("--controller", controller, "transparent or joint_impedance")->required();
+  cmd->add_option("--duration", duration, "seconds of session")->required();
+  cmd->add_flag("--realtime", realtime, "pace on the wall clock (default: lockstep)");
+  cmd->add_flag("--fifo", fifo, "realtime: ask for SCHED_FIFO");
+  cmd->add_option("--fault", faults, "TYPE@SECONDS[:JOINT], repeatable (joint 1 by default): nan_encoder, encoder_jump, "
+                                     "frozen_encoder, velocity_spike, dead_actuator, read_timeout, "
+                                     "heartbeat_loss, outer_overrun, nan_command, runaway");
+  static bool text = false;
+  cmd->add_option("--seed", seed, "random seed");
+  cmd->add_flag("--text", text, "print a readable summary instead of JSON");
+  cmd->callback([] { run(robot, controller, duration, realtime, fifo, faults, seed, text); });
+}
+
+}  // namespace armrehab::app

@@ -1,0 +1,90 @@
+#pragma once
+// A session: one robot with a virtual subject strapped in, a controller, the supervisor and the
+// executive, run for a fixed time in lockstep or realtime mode. The stack is assembled here and
+// nowhere else, so the CLI, the server and the studies all run the same thing.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <memory>
+
+#include "armrehab/control/joint_impedance.hpp"
+#include "armrehab/human/posture_subject.hpp"
+#include "armrehab/model/robot_model.hpp"
+#include "armrehab/model/scene.hpp"
+#include "armrehab/rt/executive.hpp"
+#include "armrehab/rt/sim_hardware.hpp"
+#include "armrehab/safety/supervisor.hpp"
+
+namespace armrehab::protocol {
+
+struct SessionConfig {
+  model::RobotKind robot = model::RobotKind::kEmu;
+  std::string controller = "transparent";  // transparent | joint_impedance
+  double duration = 2.0;                   // [s], in (0, 3600]
+  bool realtime = false;
+  bool fifo = false;                       // realtime: ask for SCHED_FIFO
+  std::vector<std::string> faults;         // "TYPE@SECONDS"
+  double body_mass = 75.0;                 // subject [kg]
+  double height = 1.75;                    // subject [m]
+  std::uint64_t seed = 1;
+  bool keep_log = false;                   // keep every outer-tick TickRecord in the result
+};
+
+struct SessionResult {
+  std::vector<safety::SafetyEvent> events;
+  safety::SafetyState final_state = safety::SafetyState::kDisabled;
+  VecN peak_torque;   // largest |tau| written per joint [N m]
+  VecN torque_limit;  // [N m]
+  std::int64_t p50 = 0, p99 = 0, p999 = 0, max = 0;  // tick lateness [ns]
+  long ticks = 0;
+  double inner_rate = 0;       // [Hz]
+  double peak_cuff_force = 0;  // [N]
+  double wrist_travel = 0;     // path length of the subject's wrist [m]
+  double sim_time = 0;         // [s]
+  double wall_time = 0;        // [s]
+  std::vector<std::string> warnings;
+  std::vector<rt::TickRecord> log;  // with keep_log
+};
+
+// The inner rate of each robot, as in the papers: 10 kHz for the EMU, 1 kHz for the ABLE.
+double inner_rate(model::RobotKind robot);
+// Throws std::invalid_argument on a bad config, naming the field.
+void validate(const SessionConfig& config);
+
+// The assembled stack. Construction allocates and may throw; run() drives it.
+class Session {
+ public:
+  explicit Session(const SessionConfig& config);
+  // Homes, enables and runs for config.duration; the host side drains events and records.
+  SessionResult run();
+
+  sim::Plant& plant() { return *plant_; }
+  rt::Executive& executive() { return *executive_; }
+  safety::Supervisor& supervisor() { return supervisor_; }
+  rt::FaultInjector& faults() { return faults_; }
+  const model::RobotModel& robot() const { return robot_; }
+  const SessionConfig& config() const { return config_; }
+
+ private:
+  void drain(SessionResult& r);
+
+  SessionConfig config_;
+  std::unique_ptr<sim::Plant> plant_;
+  model::RobotModel arm_model_;
+  std::unique_ptr<human::PostureSubject> subject_;
+  model::RobotModel robot_;
+  std::unique_ptr<control::JointImpedanceController> controller_;
+  safety::Supervisor supervisor_;
+  std::unique_ptr<rt::HoldPlanner> planner_;
+  rt::FaultInjector faults_;
+  std::unique_ptr<rt::SimHardware> hardware_;
+  std::unique_ptr<rt::Executive> executive_;
+  Vec3 last_wrist_ = Vec3::Zero();
+};
+
+// Session(config).run().
+SessionResult run_session(const SessionConfig& config);
+
+}  // namespace armrehab::protocol

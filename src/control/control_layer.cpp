@@ -1,2 +1,0 @@
-// Layer control: see include/armrehab/control/.
-namespace armrehab::control {}

@@ -1,0 +1,138 @@
+#include "armrehab/protocol/session.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include <thread>
+
+namespace armrehab::protocol {
+namespace {
+
+// Start postures of the subject's arm [rad]: abduction, flexion, internal rotation, elbow.
+sim::Vec4 start_posture(model::RobotKind robot) {
+  if (robot == model::RobotKind::kEmu) {
+    return sim::Vec4(deg2rad(10), deg2rad(35), deg2rad(0), deg2rad(55));
+  }
+  return sim::Vec4(deg2rad(15), deg2rad(30), deg2rad(10), deg2rad(60));
+}
+
+}  // namespace
+
+double inner_rate(model::RobotKind robot) {
+  return robot == model::RobotKind::kEmu ? 10000.0 : 1000.0;
+}
+
+void validate(const SessionConfig& c) {
+  if (c.robot == model::RobotKind::kNone) throw std::invalid_argument("session: robot must be able or emu");
+  if (c.controller != "transparent" && c.controller != "joint_impedance") {
+    throw std::invalid_argument("session: controller '" + c.controller +
+                                "' is not transparent or joint_impedance");
+  }
+  if (!(c.duration > 0 && c.duration <= 3600)) {
+    throw std::invalid_argument("session: duration " + std::to_string(c.duration) +
+                                " s is outside (0, 3600] s");
+  }
+}
+
+Session::Session(const SessionConfig& c) : config_(c) {
+  validate(c);
+  const model::Anthropometrics arm = model::anthropometrics(c.body_mass, c.height);
+  sim::PlantConfig pc;
+  pc.scene = model::make_scene(c.robot, true, arm);
+  pc.seed = c.seed;
+  plant_ = std::make_unique<sim::Plant>(pc);
+  const sim::Vec4 q0 = start_posture(c.robot);
+  plant_->reset_aligned(q0);
+
+  // The subject holds the start posture and swings the shoulder in flexion slowly.
+  arm_model_ = model::build_robot_model(model::ChainKind::kArm, pc.scene);
+  human::PostureSubjectParams sp;
+  sp.joint = 1;
+  sp.amplitude = deg2rad(10);
+  sp.frequency = 0.25;
+  subject_ = std::make_unique<human::PostureSubject>(arm_model_, q0, sp);
+
+  const model::ChainKind chain =
+      c.robot == model::RobotKind::kEmu ? model::ChainKind::kEmu : model::ChainKind::kAble;
+  robot_ = model::build_robot_model(chain, pc.scene);
+  control::JointImpedanceParams jp = control::transparent_params(robot_.n);
+  if (c.controller == "joint_impedance") {
+    jp.kp = VecN::Constant(robot_.n, 20.0);
+    jp.kd = VecN::Constant(robot_.n, 1.0);
+  }
+  controller_ = std::make_unique<control::JointImpedanceController>(
+      jp, c.controller == "transparent" ? "transparent" : "joint_impedance");
+  controller_->configure(robot_);
+
+  const double rate = inner_rate(c.robot);
+  supervisor_.configure(safety::default_limits(robot_, 1.0 / rate));
+  // The ABLE's reference follows the subject's intended swing; the EMU holds its start.
+  const bool able = c.robot == model::RobotKind::kAble;
+  planner_ = std::make_unique<rt::HoldPlanner>(able ? 1 : 0, able ? sp.amplitude : 0.0, sp.frequency);
+  for (const std::string& f : c.faults) faults_.schedule(f);
+  hardware_ = std::make_unique<rt::SimHardware>(*plant_, 1.0 / rate, subject_.get(), &faults_);
+
+  rt::ExecutiveConfig ec;
+  ec.inner_rate = rate;
+  ec.outer_rate = 1000.0;
+  ec.realtime.fifo = c.fifo;
+  executive_ = std::make_unique<rt::Executive>(ec, *hardware_, robot_, *controller_, supervisor_,
+                                               *planner_, &faults_);
+}
+
+void Session::drain(SessionResult& r) {
+  safety::SafetyEvent e;
+  while (executive_->pop_event(e)) r.events.push_back(e);
+  rt::TickRecord rec;
+  while (executive_->pop_record(rec)) {
+    r.peak_cuff_force = std::max(r.peak_cuff_force, rec.cuff_force);
+    if (config_.keep_log) r.log.push_back(rec);
+  }
+}
+
+SessionResult Session::run() {
+  SessionResult r;
+  executive_->start();
+  executive_->post({rt::HostCommandType::kEnable});
+  last_wrist_ = plant_->output().p_wrist;
+  const auto w0 = std::chrono::steady_clock::now();
+  if (config_.realtime) {
+    executive_->start_realtime(config_.duration);
+    while (executive_->running()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      drain(r);
+    }
+    r.warnings = executive_->join_realtime();
+  } else {
+    // Lockstep in slices, the host side draining between them.
+    const double slice = 0.01;
+    const long slices = std::lround(config_.duration / slice);
+    for (long k = 0; k < slices; ++k) {
+      executive_->run_lockstep(slice);
+      drain(r);
+      const Vec3 w = plant_->output().p_wrist;
+      r.wrist_travel += (w - last_wrist_).norm();
+      last_wrist_ = w;
+    }
+  }
+  drain(r);
+  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  r.final_state = supervisor_.state();
+  r.peak_torque = executive_->peak_torque();
+  r.torque_limit = robot_.tau_max;
+  const rt::LatenessHistogram& h = executive_->lateness();
+  r.p50 = h.percentile(50);
+  r.p99 = h.percentile(99);
+  r.p999 = h.percentile(99.9);
+  r.max = h.max();
+  r.ticks = static_cast<long>(executive_->ticks());
+  r.inner_rate = inner_rate(config_.robot);
+  r.sim_time = executive_->time() - executive_->start_time();
+  return r;
+}
+
+SessionResult run_session(const SessionConfig& config) { return Session(config).run(); }
+
+}  // namespace armrehab::protocol

@@ -1,2 +1,0 @@
-// Layer rt: see include/armrehab/rt/.
-namespace armrehab::rt {}

@@ -1,2 +1,0 @@
-// Layer safety: see include/armrehab/safety/.
-namespace armrehab::safety {}
