@@ -1,0 +1,2 @@
+// Layer analysis: see include/armrehab/analysis/.
+namespace armrehab::analysis {}

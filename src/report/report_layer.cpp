@@ -1,0 +1,2 @@
+// Layer report: see include/armrehab/report/.
+namespace armrehab::report {}

@@ -1,0 +1,2 @@
+// Layer store: see include/armrehab/store/.
+namespace armrehab::store {}
