@@ -17,6 +17,7 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -51,7 +52,7 @@ target_link_libraries(armrehab_rt PUBLIC armrehab_safety armrehab_control armreh
 armrehab_layer(human)
 target_link_libraries(armrehab_human PUBLIC armrehab_rt)
 armrehab_layer(protocol)
-target_link_libraries(armrehab_protocol PUBLIC armrehab_human)
+target_link_libraries(armrehab_protocol PUBLIC armrehab_human PRIVATE yaml-cpp)
 armrehab_layer(analysis)
 target_link_libraries(armrehab_analysis PUBLIC armrehab_protocol)
 armrehab_layer(store)
