@@ -1,5 +1,8 @@
 #include "armrehab/protocol/session.hpp"
 
+#include "armrehab/control/joint_impedance.hpp"
+#include "armrehab/human/posture_subject.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -36,41 +39,55 @@ void validate(const SessionConfig& c) {
   }
 }
 
-Session::Session(const SessionConfig& c) : config_(c) {
+Session::Session(const SessionConfig& c, const SessionParts& parts) : config_(c) {
   validate(c);
   const model::Anthropometrics arm = model::anthropometrics(c.body_mass, c.height);
   sim::PlantConfig pc;
   pc.scene = model::make_scene(c.robot, true, arm);
+  if (parts.timestep) pc.scene.timestep = *parts.timestep;
   pc.seed = c.seed;
   plant_ = std::make_unique<sim::Plant>(pc);
-  const sim::Vec4 q0 = start_posture(c.robot);
+  const sim::Vec4 q0 = parts.start_posture ? *parts.start_posture : start_posture(c.robot);
   plant_->reset_aligned(q0);
 
-  // The subject holds the start posture and swings the shoulder in flexion slowly.
+  // The subject; by default one who holds the start posture and swings the shoulder slowly.
   arm_model_ = model::build_robot_model(model::ChainKind::kArm, pc.scene);
   human::PostureSubjectParams sp;
   sp.joint = 1;
   sp.amplitude = deg2rad(10);
   sp.frequency = 0.25;
-  subject_ = std::make_unique<human::PostureSubject>(arm_model_, q0, sp);
+  if (parts.subject) {
+    subject_ = parts.subject(arm_model_);
+  } else {
+    subject_ = std::make_unique<human::PostureSubject>(arm_model_, q0, sp);
+  }
 
   const model::ChainKind chain =
       c.robot == model::RobotKind::kEmu ? model::ChainKind::kEmu : model::ChainKind::kAble;
   robot_ = model::build_robot_model(chain, pc.scene);
-  control::JointImpedanceParams jp = control::transparent_params(robot_.n);
-  if (c.controller == "joint_impedance") {
-    jp.kp = VecN::Constant(robot_.n, 20.0);
-    jp.kd = VecN::Constant(robot_.n, 1.0);
+  if (parts.controller) {
+    controller_ = parts.controller(robot_);
+  } else {
+    control::JointImpedanceParams jp = control::transparent_params(robot_.n);
+    if (c.controller == "joint_impedance") {
+      jp.kp = VecN::Constant(robot_.n, 20.0);
+      jp.kd = VecN::Constant(robot_.n, 1.0);
+    }
+    controller_ = std::make_unique<control::JointImpedanceController>(
+        jp, c.controller == "transparent" ? "transparent" : "joint_impedance");
   }
-  controller_ = std::make_unique<control::JointImpedanceController>(
-      jp, c.controller == "transparent" ? "transparent" : "joint_impedance");
   controller_->configure(robot_);
 
   const double rate = inner_rate(c.robot);
   supervisor_.configure(safety::default_limits(robot_, 1.0 / rate));
-  // The ABLE's reference follows the subject's intended swing; the EMU holds its start.
-  const bool able = c.robot == model::RobotKind::kAble;
-  planner_ = std::make_unique<rt::HoldPlanner>(able ? 1 : 0, able ? sp.amplitude : 0.0, sp.frequency);
+  if (parts.planner) {
+    planner_ = parts.planner();
+  } else {
+    // The ABLE's reference follows the subject's intended swing; the EMU holds its start.
+    const bool able = c.robot == model::RobotKind::kAble;
+    planner_ = std::make_unique<rt::HoldPlanner>(able ? 1 : 0, able ? sp.amplitude : 0.0,
+                                                 sp.frequency);
+  }
   for (const std::string& f : c.faults) faults_.schedule(f);
   hardware_ = std::make_unique<rt::SimHardware>(*plant_, 1.0 / rate, subject_.get(), &faults_);
 

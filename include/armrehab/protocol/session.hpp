@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <functional>
 #include <memory>
+#include <optional>
 
 #include "armrehab/control/joint_impedance.hpp"
 #include "armrehab/human/posture_subject.hpp"
@@ -53,10 +55,21 @@ double inner_rate(model::RobotKind robot);
 // Throws std::invalid_argument on a bad config, naming the field.
 void validate(const SessionConfig& config);
 
+// What a study changes in a session: the subject, the controller, the planner, the start
+// posture and the plant's time step. Each one left empty takes the default of `armrehab run`:
+// a PostureSubject swinging the shoulder, the controller named in the config, a hold planner.
+struct SessionParts {
+  std::function<std::unique_ptr<sim::ArmDriver>(const model::RobotModel& arm)> subject;
+  std::function<std::unique_ptr<control::Controller>(const model::RobotModel& robot)> controller;
+  std::function<std::unique_ptr<rt::Planner>()> planner;
+  std::optional<sim::Vec4> start_posture;  // arm joints [rad]
+  std::optional<double> timestep;          // plant time step [s]
+};
+
 // The assembled stack. Construction allocates and may throw; run() drives it.
 class Session {
  public:
-  explicit Session(const SessionConfig& config);
+  explicit Session(const SessionConfig& config, const SessionParts& parts = {});
   // Homes, enables and runs for config.duration; the host side drains events and records.
   SessionResult run();
 
@@ -65,6 +78,9 @@ class Session {
   safety::Supervisor& supervisor() { return supervisor_; }
   rt::FaultInjector& faults() { return faults_; }
   const model::RobotModel& robot() const { return robot_; }
+  const model::RobotModel& arm_model() const { return arm_model_; }
+  control::Controller& controller() { return *controller_; }
+  sim::ArmDriver& subject() { return *subject_; }
   const SessionConfig& config() const { return config_; }
 
  private:
@@ -73,11 +89,11 @@ class Session {
   SessionConfig config_;
   std::unique_ptr<sim::Plant> plant_;
   model::RobotModel arm_model_;
-  std::unique_ptr<human::PostureSubject> subject_;
+  std::unique_ptr<sim::ArmDriver> subject_;
   model::RobotModel robot_;
-  std::unique_ptr<control::JointImpedanceController> controller_;
+  std::unique_ptr<control::Controller> controller_;
   safety::Supervisor supervisor_;
-  std::unique_ptr<rt::HoldPlanner> planner_;
+  std::unique_ptr<rt::Planner> planner_;
   rt::FaultInjector faults_;
   std::unique_ptr<rt::SimHardware> hardware_;
   std::unique_ptr<rt::Executive> executive_;

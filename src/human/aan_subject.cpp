@@ -1,0 +1,69 @@
+#include "armrehab/human/aan_subject.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace armrehab::human {
+
+void validate(const AanSubjectParams& p) {
+  auto fail = [](const std::string& f, double v, const std::string& r) {
+    throw std::invalid_argument("subject." + f + " = " + std::to_string(v) + " is outside " + r);
+  };
+  if (!(p.effort >= 0 && p.effort <= 1.5)) fail("effort", p.effort, "[0, 1.5]");
+  for (int i = 0; i < 4; ++i) {
+    if (!(p.stiffness[i] >= 0 && p.stiffness[i] <= 200)) fail("stiffness", p.stiffness[i], "[0, 200] N m/rad");
+    if (!(p.damping[i] >= 0 && p.damping[i] <= 20)) fail("damping", p.damping[i], "[0, 20] N m s/rad");
+  }
+  if (!(p.delay >= 0 && p.delay <= 0.2)) fail("delay", p.delay, "[0, 0.2] s");
+  if (!(p.noise >= 0 && p.noise <= 1)) fail("noise", p.noise, "[0, 1]");
+  if (!(p.noise_tau > 0 && p.noise_tau <= 1)) fail("noise_tau", p.noise_tau, "(0, 1] s");
+}
+
+AanSubject::AanSubject(const model::RobotModel& arm, const control::JointPath& intended,
+                       const AanSubjectParams& params, double dt)
+    : arm_(arm), intended_(intended), p_(params), dt_(dt), rng_(params.seed) {
+  validate(params);
+  if (arm.kind != model::ChainKind::kArm) throw std::invalid_argument("subject: needs the arm model");
+  if (!(dt > 0)) throw std::invalid_argument("subject: dt must be > 0");
+  data_ = model::make_data(arm);
+  const size_t len = static_cast<size_t>(std::lround(p_.delay / dt)) + 1;
+  q_line_.assign(len, sim::Vec4::Zero());
+  dq_line_.assign(len, sim::Vec4::Zero());
+  qi_ = dqi_ = q_ = VecN::Zero(4);
+}
+
+sim::Vec4 AanSubject::torque(const sim::PlantOutput& out) {
+  // Delay line: the newest state in, the state of d seconds ago out.
+  const size_t len = q_line_.size();
+  q_line_[head_] = out.q_arm;
+  dq_line_[head_] = out.dq_arm;
+  if (filled_ < len) ++filled_;
+  const size_t oldest = filled_ < len ? 0 : (head_ + 1) % len;
+  const sim::Vec4& qd = q_line_[oldest];
+  const sim::Vec4& dqd = dq_line_[oldest];
+  head_ = (head_ + 1) % len;
+  // Intention at the time the delayed state was sensed.
+  const double t_sensed = out.t - p_.delay;
+  intended_.sample(t_sensed, qi_, dqi_);
+  // Own-arm gravity support at the current posture (feed-forward from the internal model).
+  q_ = out.q_arm;
+  model::set_configuration(arm_, data_, q_);
+  const VecN& g = model::gravity(arm_, data_);
+  sim::Vec4 tau;
+  // First-order low-pass y += a (x - y); x scaled so that y's standard deviation is c |tau_0|.
+  const double a = dt_ / (dt_ + p_.noise_tau);
+  const double gain = std::sqrt((2.0 - a) / a);
+  for (int i = 0; i < 4; ++i) {
+    const double tau0 = p_.effort * g[i] + p_.stiffness[i] * (qi_[i] - qd[i]) +
+                        p_.damping[i] * (dqi_[i] - dqd[i]);
+    // Signal-dependent noise, low-passed.
+    const double u1 = (static_cast<double>(rng_()) + 0.5) / 18446744073709551616.0;
+    const double u2 = (static_cast<double>(rng_()) + 0.5) / 18446744073709551616.0;
+    const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
+    noise_[i] += a * (p_.noise * std::abs(tau0) * gain * z - noise_[i]);
+    tau[i] = tau0 + noise_[i];
+  }
+  return tau;
+}
+
+}  // namespace armrehab::human
