@@ -20,6 +20,10 @@ find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict warnings inside std::string's operator+ (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 # Embed models/*.xml into the library so that the binary needs no data directory.
 file(GLOB ARMREHAB_MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/models/*.xml)
@@ -30,6 +34,15 @@ add_custom_command(
           -P ${CMAKE_SOURCE_DIR}/cmake/embed_models.cmake
   DEPENDS ${ARMREHAB_MODEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_models.cmake
   COMMENT "Embedding MJCF models")
+# The same for the study configurations of studies/, the defaults of `armrehab study`.
+file(GLOB ARMREHAB_STUDY_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/studies/*.yaml)
+set(ARMREHAB_EMBEDDED_STUDIES ${CMAKE_BINARY_DIR}/generated/embedded_studies.cpp)
+add_custom_command(
+  OUTPUT ${ARMREHAB_EMBEDDED_STUDIES}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ARMREHAB_EMBEDDED_STUDIES} -DFILES="${ARMREHAB_STUDY_FILES}"
+          -DFUNCTION=embedded_studies -P ${CMAKE_SOURCE_DIR}/cmake/embed_models.cmake
+  DEPENDS ${ARMREHAB_STUDY_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_models.cmake
+  COMMENT "Embedding study configurations")
 
 # One library per layer (STYLE.md); each links only the layers below it. Sources are globbed
 # so that a new file in src/<area>/ joins its layer's library.
@@ -51,7 +64,7 @@ armrehab_layer(rt)
 target_link_libraries(armrehab_rt PUBLIC armrehab_safety armrehab_control armrehab_sim Threads::Threads)
 armrehab_layer(human)
 target_link_libraries(armrehab_human PUBLIC armrehab_rt)
-armrehab_layer(protocol)
+armrehab_layer(protocol ${ARMREHAB_EMBEDDED_STUDIES})
 target_link_libraries(armrehab_protocol PUBLIC armrehab_human PRIVATE yaml-cpp)
 armrehab_layer(analysis)
 target_link_libraries(armrehab_analysis PUBLIC armrehab_protocol)
@@ -64,6 +77,7 @@ file(GLOB ARMREHAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/armreh
 add_executable(armrehab ${ARMREHAB_APP_SOURCES})
 target_link_libraries(armrehab PRIVATE armrehab_report CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(armrehab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_definitions(armrehab PRIVATE ARMREHAB_VERSION="${PROJECT_VERSION}")
 
 enable_testing()
 include(GoogleTest)
@@ -81,8 +95,16 @@ foreach(area model sim control safety rt human protocol analysis store report)
   endif()
 endforeach()
 
+# The process that the store's crash-safety test kills at random moments.
+add_executable(store_crash_writer tests/store/crash_writer.cpp)
+target_link_libraries(store_crash_writer PRIVATE armrehab_store)
+add_dependencies(store_tests store_crash_writer)
+target_compile_definitions(store_tests PRIVATE ARMREHAB_CRASH_WRITER="$<TARGET_FILE:store_crash_writer>")
+
 add_test(NAME cli_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
          bash ${CMAKE_SOURCE_DIR}/tests/e2e/cli_test.sh)
+add_test(NAME report_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
+         bash ${CMAKE_SOURCE_DIR}/tests/e2e/report_test.sh)
 
 # One benchmark program per bench/<area>_bench.cpp.
 file(GLOB ARMREHAB_BENCHES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*_bench.cpp)

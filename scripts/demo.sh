@@ -1,17 +1,28 @@
 #!/usr/bin/env bash
-# The main job on the embedded default: simulated robots with a virtual subject strapped in.
-# Until the studies land, it runs short sessions and prints readable summaries.
+# The main job on the embedded default: simulated robots with virtual subjects strapped in, every
+# study at its configured size into out/<study>.db, one report in out/report/index.html, and the
+# claims table on the terminal. Rerunning resumes: completed trials are kept.
 set -euo pipefail
 build=${1:-build}
 cli="$build/bin/armrehab"
-echo "== Models =="
-"$cli" model check | grep -E '^\S|nq='
+mkdir -p out
+start=$(date +%s)
+
+echo "== A short session: EMU, transparent, subject attached at the wrist splint =="
+"$cli" run --robot emu --controller transparent --duration 3 --text
 echo
-echo "== EMU, transparent, subject attached at the wrist splint =="
-"$cli" run --robot emu --controller transparent --duration 5 --text
+
+# Each study: the `armrehab study` sub-command and its store.
+studies=()
+for entry in interaction:interaction_check; do
+  command=${entry%%:*}
+  db=out/${entry#*:}.db
+  echo "== Study: $command -> $db =="
+  "$cli" study "$command" --db "$db" --json "${db%.db}.json"
+  studies+=("$db")
+  echo
+done
+
+"$cli" report-all --out out/report "${studies[@]}"
 echo
-echo "== ABLE, transparent, subject strapped in at two cuffs =="
-"$cli" run --robot able --controller transparent --duration 5 --text
-echo
-echo "== ABLE, joint impedance, runaway controller injected at 2 s =="
-"$cli" run --robot able --controller joint_impedance --duration 3 --fault runaway@2 --text
+echo "main job: $(( $(date +%s) - start )) s after the build"

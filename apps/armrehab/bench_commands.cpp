@@ -1,11 +1,20 @@
-// armrehab bench sim | jitter
+// armrehab bench sim | jitter | rt
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <memory>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "alloc_probe.hpp"
+#include "armrehab/human/posture_subject.hpp"
+#include "armrehab/protocol/session.hpp"
 #include "armrehab/rt/jitter.hpp"
 #include "armrehab/sim/step_benchmark.hpp"
 #include "commands.hpp"
@@ -57,6 +66,282 @@ void bench_jitter(double rate_hz, double seconds, bool fifo, std::int64_t spin_u
               static_cast<long long>(r.max), r.overruns);
 }
 
+// ---- bench rt: the executive's ticks over a stub drive, and its overhead over the plant.
+
+using Clock = std::chrono::steady_clock;
+
+protocol::SessionConfig bench_session_config(model::RobotKind robot) {
+  protocol::SessionConfig c;
+  c.robot = robot;
+  c.controller = "transparent";
+  c.duration = 3600;
+  return c;
+}
+
+// A drive at rest: the same sample every read (its counter advancing, so it is never stale), the
+// last written torque reported back as applied, potentiometers equal to the encoders (EMU). Only
+// the controller side of a tick is left to time.
+class StubHardware final : public rt::HardwareInterface {
+ public:
+  StubHardware(const sim::PlantOutput& out, bool emu) : emu_(emu) {
+    const int n = static_cast<int>(out.q_enc.size());
+    state_.q = emu ? VecN(out.q_pot.head(n)) : out.q_enc;
+    state_.dq = VecN::Zero(n);
+    state_.q_pot = emu ? state_.q : VecN::Zero(0);
+    state_.q_passive = emu ? VecN(out.q_pot.tail<3>()) : VecN::Zero(0);
+    state_.tau_measured = VecN::Zero(n);
+  }
+  int n() const override { return static_cast<int>(state_.q.size()); }
+  bool absolute_encoders() const override { return !emu_; }
+  rt::ReadStatus read(rt::HardwareState& s) override {
+    ++state_.sample;
+    s = state_;
+    return rt::ReadStatus::kOk;
+  }
+  void write(const VecN& tau) override { state_.tau_measured = tau; }
+
+ private:
+  bool emu_;
+  rt::HardwareState state_;
+};
+
+// The Session's robot model and start posture with a transparent controller, supervisor and
+// planner like the Session's, driving the stub; started, enabled and warmed up.
+struct StubStack {
+  explicit StubStack(model::RobotKind robot)
+      : session(bench_session_config(robot)),
+        controller(control::transparent_params(session.robot().n)),
+        planner(robot == model::RobotKind::kAble ? 1 : 0,
+                robot == model::RobotKind::kAble ? deg2rad(10) : 0.0, 0.25),
+        hardware(session.plant().output(), robot == model::RobotKind::kEmu) {
+    const double rate = protocol::inner_rate(robot);
+    controller.configure(session.robot());
+    supervisor.configure(safety::default_limits(session.robot(), 1.0 / rate));
+    rt::ExecutiveConfig ec;
+    ec.inner_rate = rate;
+    ec.outer_rate = 1000.0;
+    every = static_cast<std::uint64_t>(std::lround(rate / ec.outer_rate));
+    executive = std::make_unique<rt::Executive>(ec, hardware, session.robot(), controller,
+                                                supervisor, planner);
+    executive->start();
+    executive->post({rt::HostCommandType::kEnable});
+    for (int k = 0; k < 100; ++k) executive->tick();
+    if (supervisor.state() != safety::SafetyState::kEnabled) {
+      throw std::runtime_error("bench rt: the stub " + std::string(model::to_string(robot)) +
+                               " stack did not enable");
+    }
+  }
+  protocol::Session session;
+  control::JointImpedanceController controller;
+  safety::Supervisor supervisor;
+  rt::HoldPlanner planner;
+  StubHardware hardware;
+  std::unique_ptr<rt::Executive> executive;
+  std::uint64_t every = 1;
+};
+
+struct Percentiles {
+  std::int64_t median = 0, p99 = 0;  // [ns]
+  std::size_t samples = 0;
+};
+
+// Nearest-rank median and 99th percentile.
+Percentiles percentiles(std::vector<std::int64_t> v) {
+  Percentiles p;
+  p.samples = v.size();
+  if (v.empty()) return p;
+  const auto rank = [&](double q) {
+    const auto r = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    std::nth_element(v.begin(), v.begin() + (std::max<std::size_t>(r, 1) - 1), v.end());
+    return v[std::max<std::size_t>(r, 1) - 1];
+  };
+  p.median = rank(0.5);
+  p.p99 = rank(0.99);
+  return p;
+}
+
+struct TickTiming {
+  Percentiles inner;       // the executive's own timing of the inner stage, read to write
+  Percentiles outer;       // whole tick() on ticks that carry the outer tick
+  Percentiles tick;        // whole tick(), all ticks
+  Percentiles inner_tick;  // whole tick() on ticks without an outer tick (none on the ABLE)
+  long allocations = 0;    // during the timed ticks
+  bool enabled = false;    // still enabled afterwards
+  std::uint64_t every = 1;
+};
+
+TickTiming time_ticks(model::RobotKind robot, long ticks) {
+  StubStack s(robot);
+  rt::Executive& ex = *s.executive;
+  std::vector<std::int64_t> ns(static_cast<std::size_t>(ticks));
+  std::vector<char> outer(static_cast<std::size_t>(ticks));
+  const long a0 = allocation_count();
+  for (long k = 0; k < ticks; ++k) {
+    outer[k] = ex.ticks() % s.every == 0;
+    const auto t0 = Clock::now();
+    ex.tick();
+    const auto t1 = Clock::now();
+    ns[k] = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+  }
+  TickTiming r;
+  r.allocations = allocation_count() - a0;
+  r.enabled = s.supervisor.state() == safety::SafetyState::kEnabled;
+  r.every = s.every;
+  std::vector<std::int64_t> with_outer, without_outer;
+  for (long k = 0; k < ticks; ++k) (outer[k] ? with_outer : without_outer).push_back(ns[k]);
+  r.tick = percentiles(ns);
+  r.outer = percentiles(with_outer);
+  r.inner_tick = percentiles(without_outer);
+  r.inner.median = ex.lateness().percentile(50);
+  r.inner.p99 = ex.lateness().percentile(99);
+  r.inner.samples = ex.lateness().count();
+  return r;
+}
+
+// The plant alone on the Session's ABLE + arm scene: the same subject, SimHardware::write with the
+// robot's gravity torque at the start posture held, reset to the start before every block.
+struct PlantOnly {
+  PlantOnly()
+      : session(bench_session_config(model::RobotKind::kAble)),
+        arm(model::build_robot_model(model::ChainKind::kArm, session.plant().config().scene)),
+        q0(session.plant().output().q_arm),
+        subject(arm, q0, subject_params()),
+        hardware(session.plant(), 1.0 / protocol::inner_rate(model::RobotKind::kAble), &subject,
+                 &faults) {
+    model::RobotData d = model::make_data(session.robot());
+    model::set_configuration(session.robot(), d, session.plant().output().q_true);
+    tau = model::gravity(session.robot(), d);
+  }
+  static human::PostureSubjectParams subject_params() {
+    human::PostureSubjectParams p;  // as the Session's
+    p.joint = 1;
+    p.amplitude = deg2rad(10);
+    p.frequency = 0.25;
+    return p;
+  }
+  void reset() {
+    session.plant().reset_aligned(q0);
+    hardware.power_on();
+  }
+  protocol::Session session;
+  model::RobotModel arm;
+  sim::Vec4 q0;
+  human::PostureSubject subject;
+  rt::FaultInjector faults;  // empty, as the Session's
+  rt::SimHardware hardware;
+  VecN tau;
+};
+
+struct Overhead {
+  double ratio = 0;            // executive / plant, same plant steps
+  double ratio_block_median = 0;  // median of that ratio over the block pairs
+  double executive_us = 0;     // per tick
+  double plant_us = 0;         // per tick's plant steps
+  int plant_steps_per_tick = 0;
+  long allocations = 0;        // during the timed blocks
+  bool enabled = false;
+};
+
+// Lockstep Executive::tick of an enabled ABLE + arm Session against the plant alone, in
+// alternating blocks (the order swapping every block) so that machine noise hits both alike.
+Overhead measure_overhead(long ticks, long block = 500) {
+  protocol::Session s(bench_session_config(model::RobotKind::kAble));
+  rt::Executive& ex = s.executive();
+  ex.start();
+  ex.post({rt::HostCommandType::kEnable});
+  for (int k = 0; k < 10; ++k) ex.tick();
+  PlantOnly p;
+  double exec_s = 0, plant_s = 0;
+  long allocations = 0;
+  std::vector<double> block_ratios;  // executive / plant time of each block pair
+  block_ratios.reserve(static_cast<std::size_t>(ticks / block + 1));
+  bool executive_first = true;
+  for (long done = 0; done < ticks; done += block) {
+    const long n = std::min(block, ticks - done);
+    p.reset();
+    double dt[2] = {0, 0};  // executive, plant [s]
+    for (int part = 0; part < 2; ++part) {
+      const bool executive = (part == 0) == executive_first;
+      const long a0 = allocation_count();
+      const auto t0 = Clock::now();
+      if (executive) {
+        for (long k = 0; k < n; ++k) ex.tick();
+      } else {
+        for (long k = 0; k < n; ++k) p.hardware.write(p.tau);
+      }
+      dt[executive ? 0 : 1] = std::chrono::duration<double>(Clock::now() - t0).count();
+      allocations += allocation_count() - a0;
+    }
+    executive_first = !executive_first;
+    exec_s += dt[0];
+    plant_s += dt[1];
+    block_ratios.push_back(dt[0] / dt[1]);
+  }
+  Overhead r;
+  r.ratio = exec_s / plant_s;
+  // The median over block pairs shrugs off a block that another process interrupted.
+  std::nth_element(block_ratios.begin(), block_ratios.begin() + block_ratios.size() / 2,
+                   block_ratios.end());
+  r.ratio_block_median = block_ratios[block_ratios.size() / 2];
+  r.executive_us = 1e6 * exec_s / static_cast<double>(ticks);
+  r.plant_us = 1e6 * plant_s / static_cast<double>(ticks);
+  r.plant_steps_per_tick = p.hardware.substeps();
+  r.allocations = allocations;
+  r.enabled = s.supervisor().state() == safety::SafetyState::kEnabled;
+  return r;
+}
+
+nlohmann::ordered_json to_json(const Percentiles& p) {
+  return {{"median", p.median}, {"p99", p.p99}};
+}
+
+nlohmann::ordered_json to_json(const TickTiming& t) {
+  nlohmann::ordered_json j = {{"inner_ns", to_json(t.inner)},
+                              {"outer_ns", to_json(t.outer)},
+                              {"tick_ns", to_json(t.tick)}};
+  if (t.inner_tick.samples > 0) j["inner_tick_ns"] = to_json(t.inner_tick);
+  j["outer_every"] = t.every;
+  j["enabled"] = t.enabled;
+  return j;
+}
+
+void bench_rt(long ticks, bool json) {
+  const TickTiming able = time_ticks(model::RobotKind::kAble, ticks);
+  const TickTiming emu = time_ticks(model::RobotKind::kEmu, ticks);
+  const Overhead o = measure_overhead(ticks);
+  const long allocations = able.allocations + emu.allocations + o.allocations;
+  if (json) {
+    nlohmann::ordered_json out = {{"able", to_json(able)},
+                                  {"emu", to_json(emu)},
+                                  {"allocations_in_ticks", allocations},
+                                  {"allocation_free", allocations == 0},
+                                  {"executive_overhead_ratio", o.ratio},
+                                  {"executive_overhead_ratio_block_median", o.ratio_block_median},
+                                  {"executive_us_per_tick", o.executive_us},
+                                  {"plant_us_per_tick", o.plant_us},
+                                  {"plant_steps_per_tick", o.plant_steps_per_tick},
+                                  {"lockstep_enabled", o.enabled},
+                                  {"ticks", ticks}};
+    std::cout << out.dump() << "\n";
+    return;
+  }
+  const auto line = [](const char* name, const TickTiming& t) {
+    std::printf("%s (outer tick every %llu): inner stage median %lld ns, p99 %lld ns; ticks with "
+                "the outer tick median %lld ns, p99 %lld ns%s\n",
+                name, static_cast<unsigned long long>(t.every), static_cast<long long>(t.inner.median),
+                static_cast<long long>(t.inner.p99), static_cast<long long>(t.outer.median),
+                static_cast<long long>(t.outer.p99), t.enabled ? "" : " (left Enabled!)");
+  };
+  std::printf("%ld ticks each, stub drive (controller, model and supervisor only)\n", ticks);
+  line("ABLE", able);
+  line("EMU ", emu);
+  std::printf("allocations in the timed ticks: %ld (%s)\n", allocations,
+              allocations == 0 ? "allocation-free" : "NOT allocation-free");
+  std::printf("lockstep ABLE + arm: executive %.2f us/tick, plant alone %.2f us per %d steps, "
+              "ratio %.3f (median over blocks %.3f)\n",
+              o.executive_us, o.plant_us, o.plant_steps_per_tick, o.ratio, o.ratio_block_median);
+}
+
 }  // namespace
 
 void register_bench_commands(CLI::App& app) {
@@ -81,6 +366,17 @@ void register_bench_commands(CLI::App& app) {
   jitter->add_option("--spin-us", spin_us, "busy-wait before each deadline [us]")->capture_default_str();
   jitter->add_flag("--json", jitter_json, "print JSON");
   jitter->callback([] { bench_jitter(rate_hz, seconds, fifo, spin_us, jitter_json); });
+
+  auto* rtc = bench->add_subcommand(
+      "rt", "Executive tick times over a stub drive (inner stage; ticks with the outer tick), "
+            "allocation count, and lockstep overhead over the plant alone (ABLE + arm)");
+  static long rt_ticks = 20000;
+  static bool rt_json = false;
+  rtc->add_option("--ticks", rt_ticks, "ticks timed for each robot and for each side of the overhead")
+      ->check(CLI::Range(1000L, 10000000L))
+      ->capture_default_str();
+  rtc->add_flag("--json", rt_json, "print JSON");
+  rtc->callback([] { bench_rt(rt_ticks, rt_json); });
 }
 
 }  // namespace armrehab::app

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   armrehab::app::register_model_commands(app);
   armrehab::app::register_bench_commands(app);
   armrehab::app::register_run_commands(app);
+  armrehab::app::register_study_run_commands(app);
+  armrehab::app::register_study_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

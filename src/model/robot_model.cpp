@@ -146,9 +146,10 @@ void write_qpos(const RobotModel& model, RobotData& data) {
     d->qvel[v] = 0.0;
   }
   for (int k = 0; k < model.n_passive; ++k) d->qpos[model.passive_dof[k]] = data.qp[k];
+  // Positions and inertias. The velocity stage is not needed: qvel stays zero, so the cvel and
+  // cdof_dot that mj_rne reads keep the zeros mj_makeData gave them.
   mj_kinematics(m, d);
   mj_comPos(m, d);
-  mj_comVel(m, d);
 }
 }  // namespace
 

@@ -6,6 +6,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "armrehab/model/mjcf.hpp"
+
 namespace armrehab::protocol {
 
 ConfigNode::ConfigNode(std::string file, std::string path, std::shared_ptr<YAML::Node> node)
@@ -22,6 +24,14 @@ ConfigNode ConfigNode::load_file(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(path + ": YAML error: " + e.what());
   }
+}
+
+ConfigNode ConfigNode::load_study(const std::string& path, const std::string& default_name) {
+  if (!path.empty()) return load_file(path);
+  for (const auto& f : model::embedded_studies()) {
+    if (default_name == f.name) return load_string(f.content, "studies/" + default_name + " (built in)");
+  }
+  throw std::invalid_argument("no built-in study configuration " + default_name);
 }
 
 ConfigNode ConfigNode::load_string(const std::string& text, const std::string& name) {

@@ -27,7 +27,7 @@ std::string fmt(const char* f, double v) {
 }  // namespace
 
 InteractionStudy load_interaction_study(const std::string& path, int subjects_override) {
-  const ConfigNode root = ConfigNode::load_file(path);
+  const ConfigNode root = ConfigNode::load_study(path, "interaction_check.yaml");
   root.only({"study", "description", "seed", "subjects", "conditions", "trials", "trial_duration"});
   InteractionStudy s;
   s.name = root.text("study");
@@ -119,6 +119,11 @@ JobFunction interaction_job(const InteractionStudy& study) {
       ctx.commit(out);
     }
   };
+}
+
+std::map<std::string, std::string> interaction_metric_units() {
+  return {{"peak_cuff_force", "N"},  {"rms_cuff_force", "N"}, {"peak_torque_fraction", "1"},
+          {"wrist_travel", "m"},     {"safety_trips", "count"}, {"enabled_at_end", "1 = yes"}};
 }
 
 std::vector<ClaimCheck> interaction_claims(const MetricsByCondition& m) {

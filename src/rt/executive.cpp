@@ -141,7 +141,7 @@ void Executive::tick() {
   const bool finite = in_.q.allFinite() && in_.dq.allFinite() && in_.q_passive.allFinite();
   double ee_speed = 0;
   if (finite) {
-    if (robot_.n_passive > 0) model::set_passive(robot_, data_, in_.q_passive);
+    if (robot_.n_passive > 0) data_.qp = in_.q_passive;  // applied by set_configuration
     model::set_configuration(robot_, data_, in_.q);
     g_last_ = model::gravity(robot_, data_);
     const Mat3N& j = model::frame_jacobian(robot_, data_, robot_.site_ee);
@@ -171,8 +171,6 @@ void Executive::tick() {
   sin_.tau_measured = hs_.tau_measured;
   sin_.homed = homed_;
   tau_out_ = supervisor_.update(sin_, tau_lim_);
-  safety::SafetyEvent e;
-  while (supervisor_.pop_event(e)) events_.try_push(e);
   // Lateness: from the deadline until the command leaves for the drives.
   const auto run_ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t_begin)
@@ -182,6 +180,9 @@ void Executive::tick() {
   for (int i = 0; i < n_; ++i) peak_tau_[i] = std::max(peak_tau_[i], std::abs(tau_out_[i]));
   // The outer tick runs in the same thread, after the inner tick it coincides with.
   if (tick_ % outer_every_ == 0) outer_tick();
+  // Events of this tick, the host commands' included, to the host.
+  safety::SafetyEvent e;
+  while (supervisor_.pop_event(e)) events_.try_push(e);
   ++tick_;
   ++ticks_since_outer_;
   t_ = t0_ + static_cast<double>(tick_) / config_.inner_rate;

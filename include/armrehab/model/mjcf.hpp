@@ -19,6 +19,8 @@ struct EmbeddedFile {
 
 // Every file of models/, compiled into the library.
 const std::vector<EmbeddedFile>& embedded_models();
+// Every study configuration of studies/, compiled into the protocol library.
+const std::vector<EmbeddedFile>& embedded_studies();
 
 struct MjModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }

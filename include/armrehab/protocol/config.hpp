@@ -15,6 +15,8 @@ namespace armrehab::protocol {
 
 class ConfigNode {
  public:
+  // The file at path, or with an empty path the embedded copy of studies/<default_name>.
+  static ConfigNode load_study(const std::string& path, const std::string& default_name);
   // Parses file; throws std::invalid_argument "FILE: ..." on a syntax error.
   static ConfigNode load_file(const std::string& path);
   static ConfigNode load_string(const std::string& text, const std::string& name = "<string>");

@@ -31,10 +31,13 @@ struct InteractionStudy {
   std::string config_yaml;      // the configuration as loaded, for the record
 };
 
-// Throws std::invalid_argument naming the file, the key, the value and the allowed range.
+// Reads path, or with an empty path the built-in studies/interaction_check.yaml. Throws
+// std::invalid_argument naming the file, the key, the value and the allowed range.
 InteractionStudy load_interaction_study(const std::string& path, int subjects_override = 0);
 std::vector<Job> interaction_jobs(const InteractionStudy& study);
 JobFunction interaction_job(const InteractionStudy& study);
+// Unit of each trial metric, for reports.
+std::map<std::string, std::string> interaction_metric_units();
 
 // Trial metrics by condition, one vector of metric maps per condition, in any order.
 using MetricsByCondition = std::map<std::string, std::vector<std::map<std::string, double>>>;

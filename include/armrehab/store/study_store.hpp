@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,6 +88,9 @@ struct Claim {
   bool holds = false;
 };
 
+// One connection to a study file. The calls of one StudyStore are serialized by an internal mutex,
+// so worker threads may share it; several StudyStores (threads or processes) on one file also work,
+// each write waiting up to the busy timeout for the others.
 class StudyStore {
  public:
   // Opens or creates path, sets WAL mode and busy timeout, creates the schema or migrates an
@@ -116,7 +120,9 @@ class StudyStore {
 
   // One transaction: the trial row, its signals and events, and (if given) the controller state.
   // A trial index that is already complete in the session is an error (no duplicate, no silent
-  // overwrite); an aborted trial with that index is replaced. Returns the trial id.
+  // overwrite); an aborted trial with that index is replaced. Returns the trial id. In the state,
+  // subject_id, session_id and trial_index left 0 mean the session's subject, the trial's session
+  // and the trial's index.
   std::int64_t commit_trial(const TrialRecord& trial, const ControllerState* state = nullptr);
 
   // Trials of a session, ordered by index; signals are loaded only with with_signals.
@@ -135,6 +141,7 @@ class StudyStore {
  private:
   std::string path_;
   sqlite3* db_ = nullptr;
+  mutable std::mutex mutex_;  // serializes every call on db_
 };
 
 }  // namespace armrehab::store

@@ -1,0 +1,48 @@
+#pragma once
+// The runner's ResultSink on a StudyStore: each job becomes a session of its subject, each
+// finished trial one transaction with its signals, events and adapted gains. Thread-safe: the
+// workers share one connection behind a mutex (a trial's simulation takes far longer than its
+// write).
+
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "armrehab/protocol/runner.hpp"
+#include "armrehab/protocol/subjects.hpp"
+#include "armrehab/store/study_store.hpp"
+
+namespace armrehab::store {
+
+struct StudyInfo {
+  std::string name;                 // the study's name, stored in meta
+  std::string config_yaml;          // snapshot stored with every session
+  std::string software_version;
+  std::vector<protocol::SubjectSpec> subjects;  // indexed by Job::subject
+};
+
+// controller_state rows are keyed by (subject, robot, strategy = the job's condition). A job
+// resumes only from gains stored by its own session: a study's trial 1 starts from the
+// protocol's initial gains. A patient's later session can still read the last gains with
+// StudyStore::controller_state().
+
+class StudySink final : public protocol::ResultSink {
+ public:
+  StudySink(StudyStore& store, StudyInfo info);
+  std::vector<int> open_job(const protocol::Job& job) override;
+  std::optional<protocol::GainState> resume_gains(const protocol::Job& job) override;
+  void commit(const protocol::Job& job, const protocol::TrialOutput& trial) override;
+
+ private:
+  std::int64_t subject_id(const protocol::Job& job);
+  std::int64_t session_id(const protocol::Job& job);
+
+  StudyStore& store_;
+  StudyInfo info_;
+  std::mutex mutex_;
+};
+
+// Converts the runner's claims to the store's.
+std::vector<Claim> to_claims(const std::vector<protocol::ClaimCheck>& checks);
+
+}  // namespace armrehab::store

@@ -1,2 +1,0 @@
-// Layer analysis: see include/armrehab/analysis/.
-namespace armrehab::analysis {}

@@ -1,2 +1,0 @@
-// Layer report: see include/armrehab/report/.
-namespace armrehab::report {}

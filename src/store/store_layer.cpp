@@ -1,2 +1,0 @@
-// Layer store: see include/armrehab/store/.
-namespace armrehab::store {}
