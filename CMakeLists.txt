@@ -18,6 +18,7 @@ find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports false -Wrestrict warnings inside std::string's operator+ (GCC bug 105329).
@@ -65,7 +66,7 @@ target_link_libraries(armrehab_rt PUBLIC armrehab_safety armrehab_control armreh
 armrehab_layer(human)
 target_link_libraries(armrehab_human PUBLIC armrehab_rt)
 armrehab_layer(protocol ${ARMREHAB_EMBEDDED_STUDIES})
-target_link_libraries(armrehab_protocol PUBLIC armrehab_human PRIVATE yaml-cpp)
+target_link_libraries(armrehab_protocol PUBLIC armrehab_human PRIVATE yaml-cpp spdlog::spdlog)
 armrehab_layer(analysis)
 target_link_libraries(armrehab_analysis PUBLIC armrehab_protocol)
 armrehab_layer(store)
@@ -103,6 +104,8 @@ target_compile_definitions(store_tests PRIVATE ARMREHAB_CRASH_WRITER="$<TARGET_F
 
 add_test(NAME cli_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
          bash ${CMAKE_SOURCE_DIR}/tests/e2e/cli_test.sh)
+add_test(NAME study_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
+         bash ${CMAKE_SOURCE_DIR}/tests/e2e/study_test.sh)
 add_test(NAME report_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
          bash ${CMAKE_SOURCE_DIR}/tests/e2e/report_test.sh)
 

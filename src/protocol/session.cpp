@@ -10,6 +10,8 @@
 
 #include <thread>
 
+#include <spdlog/spdlog.h>
+
 namespace armrehab::protocol {
 namespace {
 
@@ -122,6 +124,8 @@ SessionResult Session::run() {
       drain(r);
     }
     r.warnings = executive_->join_realtime();
+    // The loop fell back where a privilege was refused: say so, outside the loop.
+    for (const std::string& w : r.warnings) spdlog::warn("realtime: {}", w);
   } else {
     // Lockstep in slices, the host side draining between them.
     const double slice = 0.01;

@@ -1,0 +1,46 @@
+// Runner scaling: the same jobs on the ABLE + arm scene with 1 and with 2 worker threads.
+// Read the ratio of the two wall times (goal: 2 workers at least 1.8 times faster).
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+
+#include "armrehab/protocol/interaction_study.hpp"
+
+namespace {
+
+using namespace armrehab::protocol;
+
+class NullSink final : public ResultSink {
+ public:
+  std::vector<int> open_job(const Job&) override { return {}; }
+  std::optional<GainState> resume_gains(const Job&) override { return std::nullopt; }
+  void commit(const Job&, const TrialOutput&) override {}
+};
+
+InteractionStudy study() {
+  const std::string path = "/tmp/armrehab_runner_bench.yaml";
+  std::ofstream(path) << "study: runner_bench\ndescription: scaling\nseed: 3\n"
+                         "subjects: {count: 4, seed: 2, body_mass: {mean: 75, sd: 8, min: 55, max: 100},"
+                         " height: {mean: 1.75, sd: 0.06, min: 1.6, max: 1.9}}\n"
+                         "conditions: [able_transparent, able_joint_impedance]\n"
+                         "trials: 2\ntrial_duration: 2.0\n";
+  return load_interaction_study(path);
+}
+
+void BM_RunnerAbleArm(benchmark::State& state) {
+  const InteractionStudy s = study();
+  RunnerOptions o;
+  o.workers = static_cast<int>(state.range(0));
+  o.progress = false;
+  for (auto _ : state) {
+    NullSink sink;
+    const RunReport r = run_jobs(interaction_jobs(s), interaction_job(s), sink, o);
+    benchmark::DoNotOptimize(r.trials_done);
+  }
+  state.counters["trials"] = 16;
+}
+BENCHMARK(BM_RunnerAbleArm)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();
