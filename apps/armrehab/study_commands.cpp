@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "armrehab/report/export.hpp"
-#include "armrehab/report/report.hpp"
+#include "armrehab/report/study_report.hpp"
 #include "armrehab/store/study_store.hpp"
 #include "commands.hpp"
 
@@ -70,7 +70,7 @@ void export_study(const std::string& path, const std::string& dir) {
 
 void report_study(const std::string& path, const std::string& dir) {
   const auto db = open_study(path);
-  const report::ReportPage page = report::default_report(*db);
+  const report::ReportPage page = report::study_report(*db);
   report::write_report(page, dir);
   std::printf("wrote %s (%zu figures, %zu claims)\n", (fs::path(dir) / "index.html").c_str(),
               page.figures.size(), page.claims.size());

@@ -4,12 +4,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "armrehab/analysis/descriptive.hpp"
+#include "armrehab/protocol/aan_study.hpp"
 #include "armrehab/protocol/interaction_study.hpp"
-#include "armrehab/report/report.hpp"
+#include "armrehab/report/study_report.hpp"
 #include "armrehab/store/study_sink.hpp"
 #include "commands.hpp"
 
@@ -43,39 +45,76 @@ void print_claims(const std::vector<store::Claim>& claims) {
   }
 }
 
-void study_interaction(const StudyOptions& o) {
-  const protocol::InteractionStudy study = protocol::load_interaction_study(o.config, o.subjects);
-  const std::string db = o.db.empty() ? "out/" + study.name + ".db" : o.db;
-  prepare_db_dir(db);
-  store::StudyStore st(db);
-  st.set_meta("description", study.description);
-  for (const auto& [metric, unit] : protocol::interaction_metric_units()) {
-    st.set_meta("metric_unit." + metric, unit);
-  }
-  store::StudySink sink(st, {study.name, study.config_yaml, ARMREHAB_VERSION, study.subjects});
+// What every study shares: the store, the sink, the runner, and the run's part of the summary.
+struct StudyRun {
+  std::string db;
+  std::unique_ptr<store::StudyStore> store;
+  protocol::RunReport run;
+};
+
+StudyRun run_study(const StudyOptions& o, const std::string& name, const std::string& description,
+                   const std::string& config_yaml, const std::vector<protocol::SubjectSpec>& subjects,
+                   const std::vector<protocol::Job>& jobs, const protocol::JobFunction& fn,
+                   const std::map<std::string, std::string>& units) {
+  StudyRun r;
+  r.db = o.db.empty() ? "out/" + name + ".db" : o.db;
+  prepare_db_dir(r.db);
+  r.store = std::make_unique<store::StudyStore>(r.db);
+  r.store->set_meta("description", description);
+  for (const auto& [metric, unit] : units) r.store->set_meta("metric_unit." + metric, unit);
+  store::StudySink sink(*r.store, {name, config_yaml, ARMREHAB_VERSION, subjects});
   protocol::RunnerOptions ro;
   ro.workers = o.workers;
   ro.progress = !o.quiet;
-  const protocol::RunReport run =
-      protocol::run_jobs(protocol::interaction_jobs(study), protocol::interaction_job(study), sink, ro);
-  for (const auto& e : run.errors) std::fprintf(stderr, "armrehab: job failed: %s\n", e.c_str());
+  r.run = protocol::run_jobs(jobs, fn, sink, ro);
+  for (const auto& e : r.run.errors) std::fprintf(stderr, "armrehab: job failed: %s\n", e.c_str());
+  return r;
+}
 
+nlohmann::json claims_json(const std::vector<store::Claim>& claims) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& c : claims) {
+    a.push_back({{"id", c.id}, {"statement", c.statement}, {"source", c.source}, {"value", c.value},
+                 {"holds", c.holds}});
+  }
+  return a;
+}
+
+void finish_study(const StudyOptions& o, const std::string& name, const StudyRun& r,
+                  const std::vector<store::Claim>& claims, nlohmann::json out) {
+  r.store->replace_claims(claims);
+  out["study"] = name;
+  out["db"] = r.db;
+  out["run"] = {{"trials_total", r.run.trials_total}, {"trials_done", r.run.trials_done},
+                {"trials_skipped", r.run.trials_skipped}, {"interrupted", r.run.interrupted},
+                {"wall_s", r.run.wall_s}, {"errors", r.run.errors}};
+  out["claims"] = claims_json(claims);
+  if (!o.json.empty()) {
+    prepare_db_dir(o.json);
+    std::ofstream(o.json) << out.dump(2) << "\n";
+  }
+  if (!o.quiet) {
+    std::printf("%s: %ld trials run, %ld already complete, %.1f s; results in %s\n", name.c_str(),
+                r.run.trials_done, r.run.trials_skipped, r.run.wall_s, r.db.c_str());
+    print_claims(claims);
+  }
+  if (r.run.interrupted) throw std::runtime_error("interrupted; rerun the same command to resume");
+  if (!r.run.errors.empty()) throw std::runtime_error(std::to_string(r.run.errors.size()) + " job(s) failed");
+}
+
+void study_interaction(const StudyOptions& o) {
+  const protocol::InteractionStudy study = protocol::load_interaction_study(o.config, o.subjects);
+  const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
+                               protocol::interaction_jobs(study), protocol::interaction_job(study),
+                               protocol::interaction_metric_units());
   // Claims and summary from what the store holds (this run and earlier ones).
   protocol::MetricsByCondition by_condition;
-  for (const auto& session : st.sessions()) {
-    for (const auto& t : st.trials(session.id)) {
+  for (const auto& session : r.store->sessions()) {
+    for (const auto& t : r.store->trials(session.id)) {
       if (t.status == store::TrialStatus::kComplete) by_condition[session.condition].push_back(t.metrics);
     }
   }
-  const auto claims = store::to_claims(protocol::interaction_claims(by_condition));
-  st.replace_claims(claims);
-
   nlohmann::json out;
-  out["study"] = study.name;
-  out["db"] = db;
-  out["run"] = {{"trials_total", run.trials_total}, {"trials_done", run.trials_done},
-                {"trials_skipped", run.trials_skipped}, {"interrupted", run.interrupted},
-                {"wall_s", run.wall_s}, {"errors", run.errors}};
   for (const auto& [cond, trials] : by_condition) {
     std::map<std::string, std::vector<double>> values;
     for (const auto& m : trials)
@@ -85,22 +124,56 @@ void study_interaction(const StudyOptions& o) {
       out["conditions"][cond][k] = {{"mean", number_or_null(s.mean)}, {"se", number_or_null(s.se)}, {"n", s.n}};
     }
   }
-  out["claims"] = nlohmann::json::array();
-  for (const auto& c : claims) {
-    out["claims"].push_back({{"id", c.id}, {"statement", c.statement}, {"source", c.source},
-                             {"value", c.value}, {"holds", c.holds}});
+  finish_study(o, study.name, r, store::to_claims(protocol::interaction_claims(by_condition)), out);
+}
+
+void study_aan(const StudyOptions& o, bool extensions) {
+  std::vector<std::string> strategies;
+  if (extensions) strategies = {"EEB", "JBJ", "SJB", "SJB_PJ", "BLEND"};
+  const protocol::AanStudy study = protocol::load_aan_study(o.config, o.subjects, strategies);
+  const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
+                               protocol::aan_jobs(study), protocol::aan_job(study),
+                               protocol::aan_metric_units());
+  // Per strategy and trial, every subject's metrics.
+  protocol::TrialMetrics m;
+  for (const auto& session : r.store->sessions()) {
+    auto& per_trial = m[session.condition];
+    per_trial.resize(study.trials + 1);
+    for (const auto& t : r.store->trials(session.id)) {
+      if (t.status == store::TrialStatus::kComplete && t.index >= 1 && t.index <= study.trials) {
+        per_trial[t.index].push_back(t.metrics);
+      }
+    }
   }
-  if (!o.json.empty()) {
-    prepare_db_dir(o.json);
-    std::ofstream(o.json) << out.dump(2) << "\n";
+  // Summary: per strategy, per-trial means over subjects and their standard errors.
+  nlohmann::json out;
+  for (const auto& [st, per_trial] : m) {
+    nlohmann::json& j = out["strategies"][st];
+    for (const char* key : {"kp", "kd"}) {
+      for (int k = 1; k <= study.trials; ++k) {
+        nlohmann::json row = nlohmann::json::array(), se = nlohmann::json::array();
+        for (int i = 1; i <= 4; ++i) {
+          std::vector<double> v;
+          for (const auto& t : per_trial[k]) v.push_back(t.at(key + std::to_string(i)));
+          const auto s = v.empty() ? analysis::MeanSe{} : analysis::mean_se(v);
+          row.push_back(number_or_null(v.empty() ? NAN : s.mean));
+          se.push_back(number_or_null(v.size() > 1 ? s.se : NAN));
+        }
+        j[key].push_back(row);
+        j[std::string(key) + "_se"].push_back(se);
+      }
+    }
+    for (const char* key : {"joint_error", "ee_error", "elbow_error"}) {
+      for (int k = 1; k <= study.trials; ++k) {
+        std::vector<double> v;
+        for (const auto& t : per_trial[k]) v.push_back(t.at(key));
+        const auto s = v.empty() ? analysis::MeanSe{} : analysis::mean_se(v);
+        j[key].push_back(number_or_null(v.empty() ? NAN : s.mean));
+        j[std::string(key) + "_se"].push_back(number_or_null(v.size() > 1 ? s.se : NAN));
+      }
+    }
   }
-  if (!o.quiet) {
-    std::printf("%s: %ld trials run, %ld already complete, %.1f s; results in %s\n", study.name.c_str(),
-                run.trials_done, run.trials_skipped, run.wall_s, db.c_str());
-    print_claims(claims);
-  }
-  if (run.interrupted) throw std::runtime_error("interrupted; rerun the same command to resume");
-  if (!run.errors.empty()) throw std::runtime_error(std::to_string(run.errors.size()) + " job(s) failed");
+  finish_study(o, study.name, r, store::to_claims(protocol::aan_claims(study, m)), out);
 }
 
 // The main job's last step: each study's report, one index linking them with every claim, and
@@ -112,7 +185,7 @@ void report_all(const std::string& out, const std::vector<std::string>& dbs) {
     if (!std::filesystem::is_regular_file(db)) throw std::runtime_error(db + ": no such study file");
     store::StudyStore st(db);
     const std::string name = st.meta("study").value_or(std::filesystem::path(db).stem().string());
-    report::write_report(report::default_report(st), out + "/" + name);
+    report::write_report(report::study_report(st), out + "/" + name);
     links.emplace_back(name, name + "/index.html");
     for (const auto& c : st.claims()) all.push_back(c);
   }
@@ -142,6 +215,11 @@ void register_study_run_commands(CLI::App& app) {
   auto* inter = study->add_subcommand("interaction", "The interaction check (studies/interaction_check.yaml)");
   add_common(inter);
   inter->callback([] { study_interaction(o); });
+  auto* aan = study->add_subcommand("aan", "The AAN error-signal comparison of seed 000 (studies/aan_comparison.yaml)");
+  add_common(aan);
+  static bool extensions = false;
+  aan->add_flag("--extensions", extensions, "also run the extensions SJB_PJ and BLEND");
+  aan->callback([] { study_aan(o, extensions); });
 
   auto* all = app.add_subcommand("report-all", "Reports of several studies, one index and the claims table");
   static std::string out = "out/report";

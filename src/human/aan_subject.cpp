@@ -15,6 +15,7 @@ void validate(const AanSubjectParams& p) {
     if (!(p.damping[i] >= 0 && p.damping[i] <= 20)) fail("damping", p.damping[i], "[0, 20] N m s/rad");
   }
   if (!(p.delay >= 0 && p.delay <= 0.2)) fail("delay", p.delay, "[0, 0.2] s");
+  if (!(p.reflex_fraction >= 0 && p.reflex_fraction <= 1)) fail("reflex_fraction", p.reflex_fraction, "[0, 1]");
   if (!(p.noise >= 0 && p.noise <= 1)) fail("noise", p.noise, "[0, 1]");
   if (!(p.noise_tau > 0 && p.noise_tau <= 1)) fail("noise_tau", p.noise_tau, "(0, 1] s");
 }
@@ -29,7 +30,7 @@ AanSubject::AanSubject(const model::RobotModel& arm, const control::JointPath& i
   const size_t len = static_cast<size_t>(std::lround(p_.delay / dt)) + 1;
   q_line_.assign(len, sim::Vec4::Zero());
   dq_line_.assign(len, sim::Vec4::Zero());
-  qi_ = dqi_ = q_ = VecN::Zero(4);
+  qi_ = dqi_ = qi_now_ = dqi_now_ = q_ = VecN::Zero(4);
 }
 
 sim::Vec4 AanSubject::torque(const sim::PlantOutput& out) {
@@ -42,9 +43,9 @@ sim::Vec4 AanSubject::torque(const sim::PlantOutput& out) {
   const sim::Vec4& qd = q_line_[oldest];
   const sim::Vec4& dqd = dq_line_[oldest];
   head_ = (head_ + 1) % len;
-  // Intention at the time the delayed state was sensed.
-  const double t_sensed = out.t - p_.delay;
-  intended_.sample(t_sensed, qi_, dqi_);
+  // Intention now (intrinsic part) and at the time the delayed state was sensed (reflex part).
+  intended_.sample(out.t, qi_now_, dqi_now_);
+  intended_.sample(out.t - p_.delay, qi_, dqi_);
   // Own-arm gravity support at the current posture (feed-forward from the internal model).
   q_ = out.q_arm;
   model::set_configuration(arm_, data_, q_);
@@ -54,8 +55,12 @@ sim::Vec4 AanSubject::torque(const sim::PlantOutput& out) {
   const double a = dt_ / (dt_ + p_.noise_tau);
   const double gain = std::sqrt((2.0 - a) / a);
   for (int i = 0; i < 4; ++i) {
-    const double tau0 = p_.effort * g[i] + p_.stiffness[i] * (qi_[i] - qd[i]) +
-                        p_.damping[i] * (dqi_[i] - dqd[i]);
+    const double r = p_.reflex_fraction;
+    const double tau0 =
+        p_.effort * g[i] +
+        (1 - r) * (p_.stiffness[i] * (qi_now_[i] - out.q_arm[i]) +
+                   p_.damping[i] * (dqi_now_[i] - out.dq_arm[i])) +
+        r * (p_.stiffness[i] * (qi_[i] - qd[i]) + p_.damping[i] * (dqi_[i] - dqd[i]));
     // Signal-dependent noise, low-passed.
     const double u1 = (static_cast<double>(rng_()) + 0.5) / 18446744073709551616.0;
     const double u2 = (static_cast<double>(rng_()) + 0.5) / 18446744073709551616.0;

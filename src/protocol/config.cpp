@@ -147,6 +147,28 @@ std::vector<std::string> ConfigNode::choices(const std::string& key,
   return out;
 }
 
+std::vector<double> ConfigNode::numbers(const std::string& key, size_t n, double min,
+                                        double max) const {
+  const YAML::Node node = get(key);
+  std::ostringstream range;
+  range << "expected a list of " << n << " numbers in [" << min << ", " << max << "]";
+  if (!node.IsSequence() || node.size() != n) fail(key, YAML::Dump(node), range.str());
+  std::vector<double> out;
+  for (size_t i = 0; i < n; ++i) {
+    double v = 0;
+    try {
+      v = node[i].as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key + "[" + std::to_string(i) + "]", YAML::Dump(node[i]), range.str());
+    }
+    if (!std::isfinite(v) || v < min || v > max) {
+      fail(key + "[" + std::to_string(i) + "]", node[i].Scalar(), range.str());
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
 bool ConfigNode::flag(const std::string& key) const {
   const YAML::Node n = get(key);
   try {

@@ -45,12 +45,18 @@ Session::Session(const SessionConfig& c, const SessionParts& parts) : config_(c)
   validate(c);
   const model::Anthropometrics arm = model::anthropometrics(c.body_mass, c.height);
   sim::PlantConfig pc;
-  pc.scene = model::make_scene(c.robot, true, arm);
-  if (parts.timestep) pc.scene.timestep = *parts.timestep;
+  pc.scene = model::make_scene(c.robot, c.with_subject, arm);
+  if (parts.scene) parts.scene(pc.scene);
   pc.seed = c.seed;
   plant_ = std::make_unique<sim::Plant>(pc);
   const sim::Vec4 q0 = parts.start_posture ? *parts.start_posture : start_posture(c.robot);
-  plant_->reset_aligned(q0);
+  if (c.with_subject) {
+    plant_->reset_aligned(q0);
+  } else if (c.robot == model::RobotKind::kAble) {
+    plant_->reset(q0, Vec3::Zero(), sim::Vec4::Zero());
+  } else {
+    throw std::invalid_argument("session: the EMU alone has no start posture (attach a subject)");
+  }
 
   // The subject; by default one who holds the start posture and swings the shoulder slowly.
   arm_model_ = model::build_robot_model(model::ChainKind::kArm, pc.scene);
@@ -58,7 +64,9 @@ Session::Session(const SessionConfig& c, const SessionParts& parts) : config_(c)
   sp.joint = 1;
   sp.amplitude = deg2rad(10);
   sp.frequency = 0.25;
-  if (parts.subject) {
+  if (!c.with_subject) {
+    subject_.reset();
+  } else if (parts.subject) {
     subject_ = parts.subject(arm_model_);
   } else {
     subject_ = std::make_unique<human::PostureSubject>(arm_model_, q0, sp);

@@ -1,7 +1,8 @@
 #pragma once
 // The virtual subject of the assist-as-needed study (seed 000). Their motor command is
 //
-//   tau = e g_arm(q) + K (q_i(t - d) - q(t - d)) + B (dq_i(t - d) - dq(t - d)) + n(t),
+//   tau = e g_arm(q) + (1 - r) [K (q_i(t) - q(t)) + B (dq_i(t) - dq(t))]
+//                    + r [K (q_i(t - d) - q(t - d)) + B (dq_i(t - d) - dq(t - d))] + n(t),
 //   n = low-pass of white noise, scaled so that its standard deviation is c |tau_0|,
 //
 // e the effort with which they carry their own arm (their internal model g_arm knows only their
@@ -27,6 +28,7 @@ struct AanSubjectParams {
   std::array<double, 4> stiffness{20, 20, 10, 10};  // K [N m/rad]
   std::array<double, 4> damping{2.0, 2.0, 1.0, 1.0};  // B [N m s/rad]
   double delay = 0.04;                        // d [s], in [0, 0.2]
+  double reflex_fraction = 0.5;               // r, in [0, 1]
   double noise = 0.05;                        // c, in [0, 1]
   double noise_tau = 0.03;                    // [s], > 0
   std::uint64_t seed = 1;
@@ -53,7 +55,7 @@ class AanSubject final : public sim::ArmDriver {
   size_t filled_ = 0;
   std::mt19937_64 rng_;
   sim::Vec4 noise_ = sim::Vec4::Zero();
-  VecN qi_, dqi_, q_;
+  VecN qi_, dqi_, qi_now_, dqi_now_, q_;
 };
 
 }  // namespace armrehab::human

@@ -33,6 +33,8 @@ class ConfigNode {
   std::string text(const std::string& key) const;
   std::string choice(const std::string& key, const std::vector<std::string>& allowed) const;
   bool flag(const std::string& key) const;
+  // A list of exactly n numbers, each in [min, max].
+  std::vector<double> numbers(const std::string& key, size_t n, double min, double max) const;
   std::vector<std::string> choices(const std::string& key, const std::vector<std::string>& allowed) const;
   // Throws when the node has a key that is not in known.
   void only(const std::vector<std::string>& known) const;

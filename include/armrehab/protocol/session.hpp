@@ -32,6 +32,7 @@ struct SessionConfig {
   double height = 1.75;                    // subject [m]
   std::uint64_t seed = 1;
   bool keep_log = false;                   // keep every outer-tick TickRecord in the result
+  bool with_subject = true;                // false: the robot alone, no arm in the scene
 };
 
 struct SessionResult {
@@ -62,8 +63,8 @@ struct SessionParts {
   std::function<std::unique_ptr<sim::ArmDriver>(const model::RobotModel& arm)> subject;
   std::function<std::unique_ptr<control::Controller>(const model::RobotModel& robot)> controller;
   std::function<std::unique_ptr<rt::Planner>()> planner;
-  std::optional<sim::Vec4> start_posture;  // arm joints [rad]
-  std::optional<double> timestep;          // plant time step [s]
+  std::optional<sim::Vec4> start_posture;  // arm joints [rad]; the robot alone starts there too
+  std::function<void(model::SceneSpec&)> scene;  // adjusts the scene (time step, misalignment)
 };
 
 // The assembled stack. Construction allocates and may throw; run() drives it.

@@ -1,0 +1,83 @@
+#pragma once
+// The error-signal comparison of seed 000 (Proietti et al.): the AAN controller on the ABLE with
+// virtual subjects, 40 trials per strategy tracking the outline of a foam block's face.
+//
+// Protocol (configurable, the paper's by default): trials 1-25 and 31-35 active, 26-30 relaxed,
+// all gains zeroed after trial 35, 36-40 the task with a different inter-joint coordination.
+// Task: the rod tip traces the 25 x 25 cm face; its four corners are joint configurations from the
+// subject's inverse kinematics at the natural swivel angle, joined by straight lines in joint
+// space, one outline per 10 s trial. Choices and their reasons: docs/aan.md.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "armrehab/control/aan.hpp"
+#include "armrehab/control/joint_path.hpp"
+#include "armrehab/human/aan_subject.hpp"
+#include "armrehab/protocol/runner.hpp"
+#include "armrehab/protocol/subjects.hpp"
+
+namespace armrehab::protocol {
+
+struct AanTask {
+  Vec3 block_center = Vec3(0.40, -0.05, -0.20);  // face centre from the shoulder [m]
+  double block_size = 0.25;                      // face side [m]
+  double swivel = deg2rad(20);                   // natural swivel angle [rad]
+  double new_swivel = deg2rad(35);               // trials 36-40: added swivel [rad]
+  double segment_time = 2.5;                     // one side of the outline [s]
+};
+
+struct AanStudy {
+  std::string name, description;
+  std::uint64_t seed = 0;
+  std::vector<SubjectSpec> subjects;
+  std::vector<std::string> strategies;  // EEB, JBJ, SJB, and the extensions SJB_PJ, BLEND
+  int trials = 40;
+  double trial_duration = 10.0;         // [s]
+  double timestep = 2e-4;               // plant step [s]
+  Vec3 misalignment = Vec3::Zero();     // exoskeleton minus subject shoulder centre [m]
+  control::AanParams gains;             // limits, gamma, xi; beta set per job
+  std::string beta_rule = "calibrated"; // calibrated | paper
+  double beta_fraction = 2.0;           // calibrated: beta = beta_fraction gamma / z_transparent
+  int relaxed_first = 26, relaxed_last = 30;
+  int zero_gains_after = 35;
+  int new_first = 36, new_last = 40;
+  AanTask task;
+  human::AanSubjectParams active;       // the active subject (seed and noise set per subject)
+  double relaxed_effort = 0.2;          // relaxed: own-arm support fraction
+  double relaxed_scale = 0.1;           // relaxed: feedback stiffness and damping scale
+  std::string config_yaml;
+};
+
+// Reads path, or with an empty path the built-in studies/aan_comparison.yaml. strategies_override
+// replaces the configured list when not empty (e.g. to add the extensions).
+AanStudy load_aan_study(const std::string& path, int subjects_override = 0,
+                        const std::vector<std::string>& strategies_override = {});
+std::vector<Job> aan_jobs(const AanStudy& study);
+JobFunction aan_job(const AanStudy& study);
+std::map<std::string, std::string> aan_metric_units();
+
+// The trial's phase name for index k: active, relaxed, new_coordination.
+std::string aan_phase(const AanStudy& study, int k);
+
+// The task's corners in the subject's joint space (ABLE coordinates), at swivel phi.
+std::vector<VecN> aan_corners(const AanStudy& study, const SubjectSpec& subject, double phi);
+
+// The robot alone on the task in rigid mode (Kp, Kd = kp_max, kd_max) and transparent mode
+// (Kp = Kd = 0): the per-trial z of every strategy signal. beta = fraction gamma / z_transparent.
+struct BetaCalibration {
+  VecN z_rigid_joint, z_transparent_joint;  // JBJ signal per joint
+  double z_rigid_ee = 0, z_transparent_ee = 0;
+  double z_rigid_alpha = 0, z_transparent_alpha = 0;
+};
+BetaCalibration calibrate_beta(const AanStudy& study, const SubjectSpec& subject, std::uint64_t seed);
+VecN beta_for(const AanStudy& study, control::AanStrategy strategy, const BetaCalibration& c);
+// The paper's values: JBJ (0.1, 0.1, 0.05, 0.05), SJB 0.01, EEB 0.01 (and 0.01 for extensions).
+VecN paper_beta(control::AanStrategy strategy);
+
+// Per strategy, per trial (1-based, index 0 unused), the metric maps of every subject.
+using TrialMetrics = std::map<std::string, std::vector<std::vector<std::map<std::string, double>>>>;
+std::vector<ClaimCheck> aan_claims(const AanStudy& study, const TrialMetrics& metrics);
+
+}  // namespace armrehab::protocol
