@@ -14,7 +14,7 @@ echo
 
 # Each study: the `armrehab study` sub-command and its store.
 studies=()
-for entry in interaction:interaction_check; do
+for entry in interaction:interaction_check aan:aan_comparison; do
   command=${entry%%:*}
   db=out/${entry#*:}.db
   echo "== Study: $command -> $db =="

@@ -458,10 +458,10 @@ std::vector<ClaimCheck> aan_claims(const AanStudy& s, const TrialMetrics& m) {
   // 5. Trial 40: Kp(JBJ) > Kp(SJB) > Kp(EEB), EEB near zero.
   if (has("JBJ") && has("SJB") && has("EEB")) {
     const double j = mean_at("JBJ", last, "kp"), sj = mean_at("SJB", last, "kp"), e = mean_at("EEB", last, "kp");
-    out.push_back({"aan.5", "At trial 40, Kp(JBJ) > Kp(SJB) > Kp(EEB), with EEB near zero (below 10 % of the initial Kp)",
+    out.push_back({"aan.5", "At trial 40, Kp(JBJ) > Kp(SJB) > Kp(EEB) (each by at least 1 N m/rad), with EEB near zero (below 10 % of the initial Kp)",
                    "seed 000, section IV, Figs. 3 and 5",
                    fmt("JBJ %.1f, ", j) + fmt("SJB %.1f, ", sj) + fmt("EEB %.1f N m/rad", e),
-                   j > sj && sj > e && e < 0.1 * kp0});
+                   j > sj + 1.0 && sj > e + 1.0 && e < 0.1 * kp0});
   }
   // 6. Trials 36-40: similar end-effector error, joint error EEB > SJB > JBJ.
   if (has("JBJ") && has("SJB") && has("EEB")) {
@@ -475,12 +475,13 @@ std::vector<ClaimCheck> aan_claims(const AanStudy& s, const TrialMetrics& m) {
     const double je = mean_range("EEB", "joint_error"), jj = mean_range("JBJ", "joint_error"),
                  js = mean_range("SJB", "joint_error");
     const double ee_ratio = std::max({ee_e, ee_j, ee_s}) / std::min({ee_e, ee_j, ee_s});
-    out.push_back({"aan.6", "In trials 36-40 the end-effector error is similar across strategies (largest/smallest below 1.5), while the joint error ranks EEB > SJB > JBJ",
+    // A rank needs a margin: values within 2 % of each other are a tie, not an order.
+    out.push_back({"aan.6", "In trials 36-40 the end-effector error is similar across strategies (largest/smallest below 1.5), while the joint error ranks EEB > SJB > JBJ (each by at least 2 %)",
                    "seed 000, section IV, Fig. 4",
                    fmt("EE error EEB %.1f, ", ee_e) + fmt("SJB %.1f, ", ee_s) + fmt("JBJ %.1f (ratio ", ee_j) +
                        fmt("%.2f); joint error ", ee_ratio) + fmt("EEB %.0f, ", je) + fmt("SJB %.0f, ", js) +
                        fmt("JBJ %.0f", jj),
-                   ee_ratio < 1.5 && je > js && js > jj});
+                   ee_ratio < 1.5 && je > 1.02 * js && js > 1.02 * jj});
   }
   // 7. Kd = 6.67 at Kp = 200.
   for (const auto& [st, trials] : m) {
