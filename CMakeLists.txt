@@ -76,15 +76,18 @@ target_link_libraries(armrehab_report PUBLIC armrehab_store PRIVATE nlohmann_jso
 
 file(GLOB ARMREHAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/armrehab/*.cpp)
 add_executable(armrehab ${ARMREHAB_APP_SOURCES})
-target_link_libraries(armrehab PRIVATE armrehab_report CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(armrehab PRIVATE armrehab_report armrehab_alloc_probe CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(armrehab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_definitions(armrehab PRIVATE ARMREHAB_VERSION="${PROJECT_VERSION}")
 
 enable_testing()
 include(GoogleTest)
-add_library(armrehab_testing STATIC tests/support/alloc_counter.cpp)
-target_include_directories(armrehab_testing PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
-target_link_libraries(armrehab_testing PUBLIC GTest::gtest)
+# The allocation counter that proves the real-time paths allocate nothing: the tests use it, and
+# so does `armrehab bench rt`.
+add_library(armrehab_alloc_probe STATIC tests/support/alloc_counter.cpp)
+target_include_directories(armrehab_alloc_probe PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
+add_library(armrehab_testing INTERFACE)
+target_link_libraries(armrehab_testing INTERFACE armrehab_alloc_probe GTest::gtest)
 
 # One test program per layer: tests/<area>/*_test.cpp.
 foreach(area model sim control safety rt human protocol analysis store report)

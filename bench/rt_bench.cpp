@@ -25,6 +25,7 @@
 
 #include "armrehab/human/posture_subject.hpp"
 #include "armrehab/protocol/session.hpp"
+#include "armrehab/protocol/tick_bench.hpp"
 
 namespace {
 
@@ -33,74 +34,10 @@ using armrehab::model::RobotKind;
 using Clock = std::chrono::steady_clock;
 namespace rt = armrehab::rt;
 namespace protocol = armrehab::protocol;
+using protocol::PlantOnly;
+using protocol::StubStack;
 
-protocol::SessionConfig session_config(RobotKind robot) {
-  protocol::SessionConfig c;
-  c.robot = robot;
-  c.controller = "transparent";
-  c.duration = 3600;
-  return c;
-}
 
-// A drive at rest: the same sample every read (its counter advancing, so it is never stale), the
-// last written torque reported back as applied. Potentiometers equal the encoders (EMU).
-class StubHardware final : public rt::HardwareInterface {
- public:
-  StubHardware(const armrehab::sim::PlantOutput& out, bool emu) : emu_(emu) {
-    const int n = static_cast<int>(out.q_enc.size());
-    state_.q = emu ? VecN(out.q_pot.head(n)) : out.q_enc;
-    state_.dq = VecN::Zero(n);
-    state_.q_pot = emu ? state_.q : VecN::Zero(0);
-    state_.q_passive = emu ? VecN(out.q_pot.tail<3>()) : VecN::Zero(0);
-    state_.tau_measured = VecN::Zero(n);
-  }
-  int n() const override { return static_cast<int>(state_.q.size()); }
-  bool absolute_encoders() const override { return !emu_; }
-  rt::ReadStatus read(rt::HardwareState& s) override {
-    ++state_.sample;
-    s = state_;
-    return rt::ReadStatus::kOk;
-  }
-  void write(const VecN& tau) override { state_.tau_measured = tau; }
-
- private:
-  bool emu_;
-  rt::HardwareState state_;
-};
-
-// The Session's robot model and start posture, with a controller, supervisor and planner like
-// the Session's, driving the stub; started, enabled and warmed up.
-struct StubStack {
-  explicit StubStack(RobotKind robot)
-      : session(session_config(robot)),
-        controller(armrehab::control::transparent_params(session.robot().n)),
-        planner(robot == RobotKind::kAble ? 1 : 0,
-                robot == RobotKind::kAble ? armrehab::deg2rad(10) : 0.0, 0.25),
-        hardware(session.plant().output(), robot == RobotKind::kEmu) {
-    const double rate = protocol::inner_rate(robot);
-    controller.configure(session.robot());
-    supervisor.configure(armrehab::safety::default_limits(session.robot(), 1.0 / rate));
-    rt::ExecutiveConfig ec;
-    ec.inner_rate = rate;
-    ec.outer_rate = 1000.0;
-    every = static_cast<std::uint64_t>(rate / 1000.0);
-    executive = std::make_unique<rt::Executive>(ec, hardware, session.robot(), controller,
-                                                supervisor, planner);
-    executive->start();
-    executive->post({rt::HostCommandType::kEnable});
-    for (int k = 0; k < 100; ++k) executive->tick();
-    if (supervisor.state() != armrehab::safety::SafetyState::kEnabled) {
-      throw std::runtime_error("rt_bench: the stub stack did not enable");
-    }
-  }
-  protocol::Session session;
-  armrehab::control::JointImpedanceController controller;
-  armrehab::safety::Supervisor supervisor;
-  rt::HoldPlanner planner;
-  StubHardware hardware;
-  std::unique_ptr<rt::Executive> executive;
-  std::uint64_t every = 1;
-};
 
 void set_common_counters(benchmark::State& state, const StubStack& s) {
   state.counters["inner_stage_p50_ns"] = static_cast<double>(s.executive->lateness().percentile(50));
@@ -134,39 +71,6 @@ void BM_OuterTickEmu(benchmark::State& state) { emu_tick(state, true); }
 BENCHMARK(BM_InnerTickEmu)->UseManualTime();
 BENCHMARK(BM_OuterTickEmu)->UseManualTime();
 
-// The plant alone: the ABLE + arm scene of the Session, the same subject, SimHardware::write with
-// the robot's gravity torque at the start posture held, reset to the start every block.
-struct PlantOnly {
-  PlantOnly()
-      : session(session_config(RobotKind::kAble)),
-        arm(armrehab::model::build_robot_model(armrehab::model::ChainKind::kArm,
-                                               session.plant().config().scene)),
-        q0(session.plant().output().q_arm),
-        subject(arm, q0, subject_params()),
-        hardware(session.plant(), 1e-3, &subject, &faults) {
-    armrehab::model::RobotData d = armrehab::model::make_data(session.robot());
-    armrehab::model::set_configuration(session.robot(), d, session.plant().output().q_true);
-    tau = armrehab::model::gravity(session.robot(), d);
-  }
-  static armrehab::human::PostureSubjectParams subject_params() {
-    armrehab::human::PostureSubjectParams p;  // as the Session's
-    p.joint = 1;
-    p.amplitude = armrehab::deg2rad(10);
-    p.frequency = 0.25;
-    return p;
-  }
-  void reset() {
-    session.plant().reset_aligned(q0);
-    hardware.power_on();
-  }
-  protocol::Session session;
-  armrehab::model::RobotModel arm;
-  armrehab::sim::Vec4 q0;
-  armrehab::human::PostureSubject subject;
-  rt::FaultInjector faults;  // empty, as the Session's
-  rt::SimHardware hardware;
-  VecN tau;
-};
 
 constexpr int kBlock = 500;  // ticks per block; the plant-only scene is reset between blocks
 
@@ -187,7 +91,7 @@ BENCHMARK(BM_PlantOnly);
 
 // An enabled ABLE + arm Session.
 std::unique_ptr<protocol::Session> lockstep_session() {
-  auto s = std::make_unique<protocol::Session>(session_config(RobotKind::kAble));
+  auto s = std::make_unique<protocol::Session>(protocol::bench_session_config(RobotKind::kAble));
   s->executive().start();
   s->executive().post({rt::HostCommandType::kEnable});
   for (int k = 0; k < 10; ++k) s->executive().tick();

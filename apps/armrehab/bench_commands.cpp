@@ -12,15 +12,19 @@
 
 #include <nlohmann/json.hpp>
 
-#include "alloc_probe.hpp"
+#include "alloc_counter.hpp"
 #include "armrehab/human/posture_subject.hpp"
 #include "armrehab/protocol/session.hpp"
+#include "armrehab/protocol/tick_bench.hpp"
 #include "armrehab/rt/jitter.hpp"
 #include "armrehab/sim/step_benchmark.hpp"
 #include "commands.hpp"
 
 namespace armrehab::app {
 namespace {
+
+using protocol::PlantOnly;
+using protocol::StubStack;
 
 void bench_sim(long steps, bool json) {
   sim::PlantConfig config;
@@ -70,75 +74,8 @@ void bench_jitter(double rate_hz, double seconds, bool fifo, std::int64_t spin_u
 
 using Clock = std::chrono::steady_clock;
 
-protocol::SessionConfig bench_session_config(model::RobotKind robot) {
-  protocol::SessionConfig c;
-  c.robot = robot;
-  c.controller = "transparent";
-  c.duration = 3600;
-  return c;
-}
 
-// A drive at rest: the same sample every read (its counter advancing, so it is never stale), the
-// last written torque reported back as applied, potentiometers equal to the encoders (EMU). Only
-// the controller side of a tick is left to time.
-class StubHardware final : public rt::HardwareInterface {
- public:
-  StubHardware(const sim::PlantOutput& out, bool emu) : emu_(emu) {
-    const int n = static_cast<int>(out.q_enc.size());
-    state_.q = emu ? VecN(out.q_pot.head(n)) : out.q_enc;
-    state_.dq = VecN::Zero(n);
-    state_.q_pot = emu ? state_.q : VecN::Zero(0);
-    state_.q_passive = emu ? VecN(out.q_pot.tail<3>()) : VecN::Zero(0);
-    state_.tau_measured = VecN::Zero(n);
-  }
-  int n() const override { return static_cast<int>(state_.q.size()); }
-  bool absolute_encoders() const override { return !emu_; }
-  rt::ReadStatus read(rt::HardwareState& s) override {
-    ++state_.sample;
-    s = state_;
-    return rt::ReadStatus::kOk;
-  }
-  void write(const VecN& tau) override { state_.tau_measured = tau; }
 
- private:
-  bool emu_;
-  rt::HardwareState state_;
-};
-
-// The Session's robot model and start posture with a transparent controller, supervisor and
-// planner like the Session's, driving the stub; started, enabled and warmed up.
-struct StubStack {
-  explicit StubStack(model::RobotKind robot)
-      : session(bench_session_config(robot)),
-        controller(control::transparent_params(session.robot().n)),
-        planner(robot == model::RobotKind::kAble ? 1 : 0,
-                robot == model::RobotKind::kAble ? deg2rad(10) : 0.0, 0.25),
-        hardware(session.plant().output(), robot == model::RobotKind::kEmu) {
-    const double rate = protocol::inner_rate(robot);
-    controller.configure(session.robot());
-    supervisor.configure(safety::default_limits(session.robot(), 1.0 / rate));
-    rt::ExecutiveConfig ec;
-    ec.inner_rate = rate;
-    ec.outer_rate = 1000.0;
-    every = static_cast<std::uint64_t>(std::lround(rate / ec.outer_rate));
-    executive = std::make_unique<rt::Executive>(ec, hardware, session.robot(), controller,
-                                                supervisor, planner);
-    executive->start();
-    executive->post({rt::HostCommandType::kEnable});
-    for (int k = 0; k < 100; ++k) executive->tick();
-    if (supervisor.state() != safety::SafetyState::kEnabled) {
-      throw std::runtime_error("bench rt: the stub " + std::string(model::to_string(robot)) +
-                               " stack did not enable");
-    }
-  }
-  protocol::Session session;
-  control::JointImpedanceController controller;
-  safety::Supervisor supervisor;
-  rt::HoldPlanner planner;
-  StubHardware hardware;
-  std::unique_ptr<rt::Executive> executive;
-  std::uint64_t every = 1;
-};
 
 struct Percentiles {
   std::int64_t median = 0, p99 = 0;  // [ns]
@@ -175,7 +112,7 @@ TickTiming time_ticks(model::RobotKind robot, long ticks) {
   rt::Executive& ex = *s.executive;
   std::vector<std::int64_t> ns(static_cast<std::size_t>(ticks));
   std::vector<char> outer(static_cast<std::size_t>(ticks));
-  const long a0 = allocation_count();
+  const long a0 = testing::allocation_count();
   for (long k = 0; k < ticks; ++k) {
     outer[k] = ex.ticks() % s.every == 0;
     const auto t0 = Clock::now();
@@ -184,7 +121,7 @@ TickTiming time_ticks(model::RobotKind robot, long ticks) {
     ns[k] = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
   }
   TickTiming r;
-  r.allocations = allocation_count() - a0;
+  r.allocations = testing::allocation_count() - a0;
   r.enabled = s.supervisor.state() == safety::SafetyState::kEnabled;
   r.every = s.every;
   std::vector<std::int64_t> with_outer, without_outer;
@@ -200,37 +137,6 @@ TickTiming time_ticks(model::RobotKind robot, long ticks) {
 
 // The plant alone on the Session's ABLE + arm scene: the same subject, SimHardware::write with the
 // robot's gravity torque at the start posture held, reset to the start before every block.
-struct PlantOnly {
-  PlantOnly()
-      : session(bench_session_config(model::RobotKind::kAble)),
-        arm(model::build_robot_model(model::ChainKind::kArm, session.plant().config().scene)),
-        q0(session.plant().output().q_arm),
-        subject(arm, q0, subject_params()),
-        hardware(session.plant(), 1.0 / protocol::inner_rate(model::RobotKind::kAble), &subject,
-                 &faults) {
-    model::RobotData d = model::make_data(session.robot());
-    model::set_configuration(session.robot(), d, session.plant().output().q_true);
-    tau = model::gravity(session.robot(), d);
-  }
-  static human::PostureSubjectParams subject_params() {
-    human::PostureSubjectParams p;  // as the Session's
-    p.joint = 1;
-    p.amplitude = deg2rad(10);
-    p.frequency = 0.25;
-    return p;
-  }
-  void reset() {
-    session.plant().reset_aligned(q0);
-    hardware.power_on();
-  }
-  protocol::Session session;
-  model::RobotModel arm;
-  sim::Vec4 q0;
-  human::PostureSubject subject;
-  rt::FaultInjector faults;  // empty, as the Session's
-  rt::SimHardware hardware;
-  VecN tau;
-};
 
 struct Overhead {
   double ratio = 0;            // executive / plant, same plant steps
@@ -245,7 +151,7 @@ struct Overhead {
 // Lockstep Executive::tick of an enabled ABLE + arm Session against the plant alone, in
 // alternating blocks (the order swapping every block) so that machine noise hits both alike.
 Overhead measure_overhead(long ticks, long block = 500) {
-  protocol::Session s(bench_session_config(model::RobotKind::kAble));
+  protocol::Session s(protocol::bench_session_config(model::RobotKind::kAble));
   rt::Executive& ex = s.executive();
   ex.start();
   ex.post({rt::HostCommandType::kEnable});
@@ -262,7 +168,7 @@ Overhead measure_overhead(long ticks, long block = 500) {
     double dt[2] = {0, 0};  // executive, plant [s]
     for (int part = 0; part < 2; ++part) {
       const bool executive = (part == 0) == executive_first;
-      const long a0 = allocation_count();
+      const long a0 = testing::allocation_count();
       const auto t0 = Clock::now();
       if (executive) {
         for (long k = 0; k < n; ++k) ex.tick();
@@ -270,7 +176,7 @@ Overhead measure_overhead(long ticks, long block = 500) {
         for (long k = 0; k < n; ++k) p.hardware.write(p.tau);
       }
       dt[executive ? 0 : 1] = std::chrono::duration<double>(Clock::now() - t0).count();
-      allocations += allocation_count() - a0;
+      allocations += testing::allocation_count() - a0;
     }
     executive_first = !executive_first;
     exec_s += dt[0];

@@ -115,10 +115,8 @@ ControlStatus AanController::update(const ControlInput& in, VecN& tau) {
   u_ = comp_.update(in.q, in.dq);
   tau = u_;
   if (!active_) return ControlStatus::kNotActive;
-  // w = u + Kp (q_r - q) + Kd (dq_r - dq)
-  for (int i = 0; i < tau.size(); ++i) {
-    tau[i] += kp_[i] * (in.q_r[i] - in.q[i]) + kd_[i] * (in.dq_r[i] - in.dq[i]);
-  }
+  // tau = u + Kp (q_r - q) + Kd (dq_r - dq)
+  add_joint_pd(kp_, kd_, in, tau);
   return ControlStatus::kOk;
 }
 

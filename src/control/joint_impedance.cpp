@@ -82,9 +82,7 @@ ControlStatus JointImpedanceController::update(const ControlInput& in, VecN& tau
   tau = u_;
   if (!active_) return ControlStatus::kNotActive;
   // tau = u + Kp (q_r - q) + Kd (dq_r - dq)
-  for (int i = 0; i < tau.size(); ++i) {
-    tau[i] += kp_[i] * (in.q_r[i] - in.q[i]) + kd_[i] * (in.dq_r[i] - in.dq[i]);
-  }
+  add_joint_pd(kp_, kd_, in, tau);
   return ControlStatus::kOk;
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <thread>
@@ -36,13 +37,16 @@ TEST(Seqlock, ReadersNeverObserveATornValue) {
   Seqlock<Pose> lock(pose_of(0));
   std::atomic<bool> done{false};
   constexpr int kReaders = 2;
-  std::vector<std::uint64_t> torn(kReaders, 0), regressed(kReaders, 0), ok(kReaders, 0), busy(kReaders, 0);
+  std::vector<std::uint64_t> torn(kReaders, 0), regressed(kReaders, 0), busy(kReaders, 0);
+  std::vector<std::atomic<std::uint64_t>> ok(kReaders);
+  std::atomic<int> started{0};
   std::vector<std::thread> readers;
   // Readers alternate try_load and load; every value must be consistent and never go backwards.
   for (int r = 0; r < kReaders; ++r) {
     readers.emplace_back([&, r] {
       std::uint64_t last = 0;
       Pose p{};
+      started.fetch_add(1);
       for (std::uint64_t n = 0; !done.load(std::memory_order_acquire); ++n) {
         if (n % 2 == 0) {
           if (!lock.try_load(p)) {
@@ -55,21 +59,30 @@ TEST(Seqlock, ReadersNeverObserveATornValue) {
         if (!p.consistent()) ++torn[r];
         if (p.a < last) ++regressed[r];
         last = p.a;
-        ++ok[r];
+        ok[r].fetch_add(1, std::memory_order_relaxed);
       }
     });
   }
-  // Writer: one store per counter value, wait-free.
-  for (std::uint64_t i = 1; i <= kStores; ++i) lock.store(pose_of(i));
+  // Writer: one store per counter value, wait-free; it starts once the readers run and goes on
+  // past kStores until every reader has read while it writes (a loaded machine may start the
+  // readers late).
+  while (started.load() < kReaders) std::this_thread::yield();
+  std::uint64_t stores = 0;
+  auto min_ok = [&] {
+    std::uint64_t m = ok[0].load();
+    for (int r = 1; r < kReaders; ++r) m = std::min<std::uint64_t>(m, ok[r].load());
+    return m;
+  };
+  while (stores < kStores || (min_ok() < 1000 && stores < 100 * kStores)) lock.store(pose_of(++stores));
   done.store(true, std::memory_order_release);
   for (auto& t : readers) t.join();
   for (int r = 0; r < kReaders; ++r) {
     EXPECT_EQ(torn[r], 0u) << "reader " << r;
     EXPECT_EQ(regressed[r], 0u) << "reader " << r;
-    EXPECT_GT(ok[r], 0u) << "reader " << r;
+    EXPECT_GT(ok[r].load(), 0u) << "reader " << r;
   }
-  EXPECT_EQ(lock.load().a, kStores);
-  EXPECT_EQ(lock.version(), kStores + 1);
+  EXPECT_EQ(lock.load().a, stores);
+  EXPECT_EQ(lock.version(), stores + 1);
 }
 
 TEST(Seqlock, DefaultHoldsZeroAndLoadReturnsLastStore) {

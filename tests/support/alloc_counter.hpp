@@ -1,6 +1,7 @@
 #pragma once
-// Counts heap allocations made through operator new, for tests that prove a code path allocates
-// nothing. Usage: AllocationScope scope; run(); EXPECT_EQ(scope.count(), 0);
+// Counts the process's heap allocations (alloc_counter.cpp interposes the C allocator, which
+// operator new, Eigen and MuJoCo all end in), for tests and benchmarks that prove a code path
+// allocates nothing. Usage: AllocationScope scope; run(); EXPECT_EQ(scope.count(), 0);
 
 #include <cstddef>
 

@@ -24,6 +24,13 @@ struct ControlInput {
 
 enum class ControlStatus { kOk, kNotActive, kNonFiniteInput };
 
+// The joint PD of the impedance and AAN laws: tau += Kp (q_r - q) + Kd (dq_r - dq).
+inline void add_joint_pd(const VecN& kp, const VecN& kd, const ControlInput& in, VecN& tau) {
+  for (int i = 0; i < tau.size(); ++i) {
+    tau[i] += kp[i] * (in.q_r[i] - in.q[i]) + kd[i] * (in.dq_r[i] - in.dq[i]);
+  }
+}
+
 class Controller {
  public:
   virtual ~Controller() = default;
