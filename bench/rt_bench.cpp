@@ -1,7 +1,7 @@
 // Cost of the executive's ticks and its overhead over the plant in lockstep.
 //
 //   BM_InnerTickAble      Executive::tick of the ABLE (1 kHz, an outer tick on every tick),
-//                         enabled, transparent controller, over a stub HardwareInterface that
+//                         enabled, transparent controller, over an idle HardwareInterface that
 //                         returns a fixed sample and whose write() only stores the torque: the
 //                         controller side alone (read, model-based compensation, limiter,
 //                         supervisor, outer tick). Counter inner_stage_p50_ns: the executive's own
@@ -35,18 +35,18 @@ using Clock = std::chrono::steady_clock;
 namespace rt = armrehab::rt;
 namespace protocol = armrehab::protocol;
 using protocol::PlantOnly;
-using protocol::StubStack;
+using protocol::IdleDriveStack;
 
 
 
-void set_common_counters(benchmark::State& state, const StubStack& s) {
+void set_common_counters(benchmark::State& state, const IdleDriveStack& s) {
   state.counters["inner_stage_p50_ns"] = static_cast<double>(s.executive->lateness().percentile(50));
   state.counters["inner_stage_p99_ns"] = static_cast<double>(s.executive->lateness().percentile(99));
   state.counters["enabled"] = s.supervisor.state() == armrehab::safety::SafetyState::kEnabled;
 }
 
 void BM_InnerTickAble(benchmark::State& state) {
-  StubStack s(RobotKind::kAble);
+  IdleDriveStack s(RobotKind::kAble);
   for (auto _ : state) s.executive->tick();
   set_common_counters(state, s);
 }
@@ -55,7 +55,7 @@ BENCHMARK(BM_InnerTickAble);
 // One timed tick per iteration, chosen by whether it carries the outer tick; the others run
 // untimed in between.
 void emu_tick(benchmark::State& state, bool outer) {
-  StubStack s(RobotKind::kEmu);
+  IdleDriveStack s(RobotKind::kEmu);
   rt::Executive& ex = *s.executive;
   for (auto _ : state) {
     while ((ex.ticks() % s.every == 0) != outer) ex.tick();

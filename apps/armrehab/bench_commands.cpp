@@ -24,7 +24,7 @@ namespace armrehab::app {
 namespace {
 
 using protocol::PlantOnly;
-using protocol::StubStack;
+using protocol::IdleDriveStack;
 
 void bench_sim(long steps, bool json) {
   sim::PlantConfig config;
@@ -70,7 +70,7 @@ void bench_jitter(double rate_hz, double seconds, bool fifo, std::int64_t spin_u
               static_cast<long long>(r.max), r.overruns);
 }
 
-// ---- bench rt: the executive's ticks over a stub drive, and its overhead over the plant.
+// ---- bench rt: the executive's ticks over a idle drive, and its overhead over the plant.
 
 using Clock = std::chrono::steady_clock;
 
@@ -108,7 +108,7 @@ struct TickTiming {
 };
 
 TickTiming time_ticks(model::RobotKind robot, long ticks) {
-  StubStack s(robot);
+  IdleDriveStack s(robot);
   rt::Executive& ex = *s.executive;
   std::vector<std::int64_t> ns(static_cast<std::size_t>(ticks));
   std::vector<char> outer(static_cast<std::size_t>(ticks));
@@ -238,7 +238,7 @@ void bench_rt(long ticks, bool json) {
                 static_cast<long long>(t.inner.p99), static_cast<long long>(t.outer.median),
                 static_cast<long long>(t.outer.p99), t.enabled ? "" : " (left Enabled!)");
   };
-  std::printf("%ld ticks each, stub drive (controller, model and supervisor only)\n", ticks);
+  std::printf("%ld ticks each, idle drive (controller, model and supervisor only)\n", ticks);
   line("ABLE", able);
   line("EMU ", emu);
   std::printf("allocations in the timed ticks: %ld (%s)\n", allocations,
@@ -274,7 +274,7 @@ void register_bench_commands(CLI::App& app) {
   jitter->callback([] { bench_jitter(rate_hz, seconds, fifo, spin_us, jitter_json); });
 
   auto* rtc = bench->add_subcommand(
-      "rt", "Executive tick times over a stub drive (inner stage; ticks with the outer tick), "
+      "rt", "Executive tick times over a idle drive (inner stage; ticks with the outer tick), "
             "allocation count, and lockstep overhead over the plant alone (ABLE + arm)");
   static long rt_ticks = 20000;
   static bool rt_json = false;

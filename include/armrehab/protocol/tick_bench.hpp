@@ -1,5 +1,5 @@
 #pragma once
-// Fixtures for timing the executive (bench/rt_bench.cpp, `armrehab bench rt`): a stub drive that
+// Fixtures for timing the executive (bench/rt_bench.cpp, `armrehab bench rt`): a idle drive that
 // leaves only the controller side of a tick to time, the stack around it, and the plant alone.
 
 #include <cmath>
@@ -25,9 +25,9 @@ inline SessionConfig bench_session_config(model::RobotKind robot) {
 // A drive at rest: the same sample every read (its counter advancing, so it is never stale), the
 // last written torque reported back as applied, potentiometers equal to the encoders (EMU). Only
 // the controller side of a tick is left to time.
-class StubHardware final : public rt::HardwareInterface {
+class IdleDrive final : public rt::HardwareInterface {
  public:
-  StubHardware(const sim::PlantOutput& out, bool emu) : emu_(emu) {
+  IdleDrive(const sim::PlantOutput& out, bool emu) : emu_(emu) {
     const int n = static_cast<int>(out.q_enc.size());
     state_.q = emu ? VecN(out.q_pot.head(n)) : out.q_enc;
     state_.dq = VecN::Zero(n);
@@ -50,9 +50,9 @@ class StubHardware final : public rt::HardwareInterface {
 };
 
 // The Session's robot model and start posture with a transparent controller, supervisor and
-// planner like the Session's, driving the stub; started, enabled and warmed up.
-struct StubStack {
-  explicit StubStack(model::RobotKind robot)
+// planner like the Session's, driving the idle drive; started, enabled and warmed up.
+struct IdleDriveStack {
+  explicit IdleDriveStack(model::RobotKind robot)
       : session(bench_session_config(robot)),
         controller(control::transparent_params(session.robot().n)),
         planner(robot == model::RobotKind::kAble ? 1 : 0,
@@ -71,7 +71,7 @@ struct StubStack {
     executive->post({rt::HostCommandType::kEnable});
     for (int k = 0; k < 100; ++k) executive->tick();
     if (supervisor.state() != safety::SafetyState::kEnabled) {
-      throw std::runtime_error("bench rt: the stub " + std::string(model::to_string(robot)) +
+      throw std::runtime_error("bench rt: the idle drive " + std::string(model::to_string(robot)) +
                                " stack did not enable");
     }
   }
@@ -79,7 +79,7 @@ struct StubStack {
   control::JointImpedanceController controller;
   safety::Supervisor supervisor;
   rt::HoldPlanner planner;
-  StubHardware hardware;
+  IdleDrive hardware;
   std::unique_ptr<rt::Executive> executive;
   std::uint64_t every = 1;
 };
