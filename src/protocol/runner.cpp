@@ -118,24 +118,24 @@ RunReport run_jobs(const std::vector<Job>& jobs, const JobFunction& fn, ResultSi
 
   // Progress from this thread while the workers run.
   const bool tty = isatty(fileno(options.out)) != 0;
-  const long todo = report.trials_total - report.trials_skipped;
+  const long to_run = report.trials_total - report.trials_skipped;
   long last_reported = -1;
   auto last_line = t0;
   auto print = [&](bool final) {
     const long d = done.load();
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double frac = todo > 0 ? static_cast<double>(d) / todo : 1.0;
-    const double eta = d > 0 ? el * (todo - d) / d : -1.0;
+    const double frac = to_run > 0 ? static_cast<double>(d) / to_run : 1.0;
+    const double eta = d > 0 ? el * (to_run - d) / d : -1.0;
     if (tty) {
       const int width = 30;
       const int fill = static_cast<int>(frac * width + 0.5);
       std::fprintf(options.out, "\r[%s%s] %3.0f%%  %ld/%ld trials  elapsed %s  ETA %s   ",
                    std::string(fill, '#').c_str(), std::string(width - fill, '.').c_str(),
-                   100 * frac, d, todo, duration_text(el).c_str(),
+                   100 * frac, d, to_run, duration_text(el).c_str(),
                    final ? "0m00s" : duration_text(eta).c_str());
       if (final) std::fprintf(options.out, "\n");
     } else {
-      std::fprintf(options.out, "progress: %ld/%ld trials (%.0f%%), elapsed %s, ETA %s\n", d, todo,
+      std::fprintf(options.out, "progress: %ld/%ld trials (%.0f%%), elapsed %s, ETA %s\n", d, to_run,
                    100 * frac, duration_text(el).c_str(), final ? "0m00s" : duration_text(eta).c_str());
     }
     std::fflush(options.out);
@@ -147,14 +147,14 @@ RunReport run_jobs(const std::vector<Job>& jobs, const JobFunction& fn, ResultSi
   }
   for (;;) {
     const long d = done.load();
-    if (d >= todo || g_stop.load()) break;
+    if (d >= to_run || g_stop.load()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(tty ? 200 : 100));
     const auto now = std::chrono::steady_clock::now();
     // Plain lines: at most one every 10 s or every 10 % of the trials.
     const bool line_due = tty || (d != last_reported &&
                                   (now - last_line > std::chrono::seconds(10) ||
-                                   (todo >= 10 && d / std::max(1L, todo / 10) !=
-                                                      last_reported / std::max(1L, todo / 10))));
+                                   (to_run >= 10 && d / std::max(1L, to_run / 10) !=
+                                                      last_reported / std::max(1L, to_run / 10))));
     if (options.progress && line_due) {
       print(false);
       last_line = now;
