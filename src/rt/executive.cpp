@@ -68,6 +68,8 @@ void Executive::start(int homing_samples) {
   // Session time runs on from the hardware's clock, so that events and samples share one clock.
   t0_ = hs_.t;
   t_ = t0_;
+  planner_t0_ = t0_;
+  trial_ = TrialStatus{};
   tick_ = 0;
   ticks_since_outer_ = 0;
   last_heartbeat_ = t_;
@@ -88,7 +90,8 @@ void Executive::handle_command(const HostCommand& c) {
       if (supervisor_.request_enable(t_)) {
         // Re-arm the law about the measured posture, so that enabling never jerks the arm.
         planner_.reset(in_.q);
-        planner_.update(t_ - t0_, in_.q_r, in_.dq_r);
+        planner_t0_ = t_;
+        planner_.update(0.0, in_.q_r, in_.dq_r);
         controller_.activate(in_);
       }
       break;
@@ -96,6 +99,34 @@ void Executive::handle_command(const HostCommand& c) {
     case HostCommandType::kEstop: supervisor_.request_estop(t_); break;
     case HostCommandType::kReset: supervisor_.request_reset(t_); break;
     case HostCommandType::kHeartbeat: last_heartbeat_ = t_; break;
+    case HostCommandType::kStartTrial:
+      // Only an enabled robot with no trial running starts one; the planner restarts with it.
+      if (!trial_.running && c.value > 0 && std::isfinite(c.value) &&
+          supervisor_.state() == safety::SafetyState::kEnabled) {
+        trial_.running = true;
+        ++trial_.index;
+        trial_.t_start = t_;
+        trial_.duration = c.value;
+        trial_.elapsed = 0;
+        planner_t0_ = t_;
+        planner_.reset(in_.q);
+        controller_.trial_begin();
+      }
+      break;
+    case HostCommandType::kStopTrial:
+      if (trial_.running) end_trial(false);
+      break;
+  }
+}
+
+void Executive::end_trial(bool complete) {
+  trial_.running = false;
+  trial_.last_complete = complete;
+  if (complete) {
+    ++trial_.completed;
+    controller_.trial_end();
+  } else {
+    ++trial_.aborted;
   }
 }
 
@@ -110,7 +141,16 @@ void Executive::outer_tick() {
       t_ - last_heartbeat_ >= config_.simulated_heartbeat_period) {
     last_heartbeat_ = t_;
   }
-  planner_.update(t_ - t0_, in_.q_r, in_.dq_r);
+  // Trial state machine: a safety stop cuts the trial; its duration completes it.
+  if (trial_.running) {
+    trial_.elapsed = t_ - trial_.t_start;
+    if (supervisor_.state() != safety::SafetyState::kEnabled) {
+      end_trial(false);
+    } else if (trial_.elapsed >= trial_.duration - 1e-9) {
+      end_trial(true);
+    }
+  }
+  planner_.update(t_ - planner_t0_, in_.q_r, in_.dq_r);
   controller_.outer_update(in_);
   ticks_since_outer_ = 0;
   publish();
@@ -205,6 +245,7 @@ void Executive::publish() {
   tm.cuff_force = hs_.cuff_force;
   tm.state = supervisor_.state();
   tm.last_lateness_ns = wake_lateness_ns_;
+  tm.trial = trial_;
   telemetry_.store(tm);
 }
 

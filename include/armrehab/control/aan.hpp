@@ -70,6 +70,8 @@ class AanController final : public Controller {
   // Accumulates z from this outer-tick sample (real-time safe).
   void outer_update(const ControlInput& in) override;
   void deactivate() override;
+  void trial_begin() override { begin_trial(); }
+  void trial_end() override { end_trial(); }
   const VecN& compensation() const override { return u_; }
   const VecN& kp() const override { return kp_; }
   const VecN& kd() const override { return kd_; }

@@ -4,6 +4,7 @@
 //   activate   resets the state from the current measurement, no allocation;
 //   update     every inner tick, real-time safe: tau = compensation + law;
 //   outer_update  every outer tick (1 kHz): the law's slower part (e.g. error accumulation);
+//   trial_begin, trial_end  at the boundaries of a trial (e.g. trial-by-trial adaptation);
 //   deactivate leaves a safe hold: the output becomes compensation only.
 // The executive applies the torque limiter and the safety supervisor after update():
 //   tau_out = safety(limit(compensation + law)).
@@ -40,6 +41,10 @@ class Controller {
   // Writes tau (n). On a non-finite input it writes the compensation of the last good input.
   virtual ControlStatus update(const ControlInput& in, VecN& tau) = 0;
   virtual void outer_update(const ControlInput& in) { (void)in; }
+  // Trial boundaries, from the executive's trial state machine (outer tick, real-time safe).
+  // A trial-by-trial law adapts in trial_end().
+  virtual void trial_begin() {}
+  virtual void trial_end() {}
   virtual void deactivate() = 0;
   // The compensation part of the last update (n) [N m].
   virtual const VecN& compensation() const = 0;

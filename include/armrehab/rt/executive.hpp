@@ -44,9 +44,27 @@ struct ExecutiveConfig {
   RealtimeOptions realtime;          // used by run_realtime()
 };
 
-enum class HostCommandType : std::uint8_t { kEnable, kDisable, kEstop, kReset, kHeartbeat };
+enum class HostCommandType : std::uint8_t {
+  kEnable, kDisable, kEstop, kReset, kHeartbeat, kStartTrial, kStopTrial
+};
 struct HostCommand {
   HostCommandType type = HostCommandType::kHeartbeat;
+  double value = 0;  // kStartTrial: the trial's duration [s] (> 0)
+};
+
+// The trial state machine of the outer tick. Idle -> (start, enabled) -> Running -> (duration
+// elapsed, stop, or a safety stop) -> Idle. A trial that ends by its duration is complete; one that
+// is stopped, or cut by the supervisor leaving Enabled, is aborted. The planner's time restarts at
+// each trial's start; the controller hears trial_begin() and, for a complete trial, trial_end().
+struct TrialStatus {
+  bool running = false;
+  int index = 0;            // trials started since start(), the running one included
+  int completed = 0;        // trials that ran their whole duration
+  int aborted = 0;
+  double t_start = 0;       // session time of the current (or last) trial's start [s]
+  double duration = 0;      // [s]
+  double elapsed = 0;       // [s]
+  bool last_complete = false;
 };
 
 // One log record per outer tick, for the non-real-time side to drain (data logging).
@@ -67,6 +85,7 @@ struct Telemetry {
   double cuff_force = 0;         // [N]
   safety::SafetyState state = safety::SafetyState::kDisabled;
   std::int64_t last_lateness_ns = 0;
+  TrialStatus trial;
 };
 
 class Executive {
@@ -113,11 +132,13 @@ class Executive {
   const VecN& encoder_offset() const { return offset_; }
   bool homed() const { return homed_; }
   const safety::Supervisor& supervisor() const { return supervisor_; }
+  const TrialStatus& trial() const { return trial_; }
   long overruns() const { return overruns_; }
 
  private:
   void outer_tick();
   void handle_command(const HostCommand& c);
+  void end_trial(bool complete);
   void publish();
 
   ExecutiveConfig config_;
@@ -143,6 +164,8 @@ class Executive {
   long ticks_since_outer_ = 0;
   double last_heartbeat_ = 0;
   double stall_until_ = -1;
+  double planner_t0_ = 0;   // session time the planner's clock starts from [s]
+  TrialStatus trial_;
   bool homed_ = false;
   long overruns_ = 0;
   std::int64_t wake_lateness_ns_ = 0;
