@@ -10,6 +10,7 @@ packages=(
   libcli11-dev libfftw3-dev libboost-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  python3
 )
 
 missing=()
