@@ -19,6 +19,8 @@ find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports false -Wrestrict warnings inside std::string's operator+ (GCC bug 105329).
@@ -68,7 +70,7 @@ target_link_libraries(armrehab_human PUBLIC armrehab_rt)
 armrehab_layer(protocol ${ARMREHAB_EMBEDDED_STUDIES})
 target_link_libraries(armrehab_protocol PUBLIC armrehab_human PRIVATE yaml-cpp spdlog::spdlog)
 armrehab_layer(analysis)
-target_link_libraries(armrehab_analysis PUBLIC armrehab_protocol)
+target_link_libraries(armrehab_analysis PUBLIC armrehab_protocol PRIVATE PkgConfig::FFTW3)
 armrehab_layer(store)
 target_link_libraries(armrehab_store PUBLIC armrehab_analysis SQLite::SQLite3 PRIVATE nlohmann_json::nlohmann_json)
 armrehab_layer(report)
@@ -111,6 +113,10 @@ add_test(NAME study_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:a
          bash ${CMAKE_SOURCE_DIR}/tests/e2e/study_test.sh)
 add_test(NAME report_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
          bash ${CMAKE_SOURCE_DIR}/tests/e2e/report_test.sh)
+add_test(NAME stats_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
+         bash ${CMAKE_SOURCE_DIR}/tests/e2e/stats_test.sh)
+add_test(NAME metrics_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
+         bash ${CMAKE_SOURCE_DIR}/tests/e2e/metrics_test.sh)
 
 # One benchmark program per bench/<area>_bench.cpp.
 file(GLOB ARMREHAB_BENCHES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*_bench.cpp)

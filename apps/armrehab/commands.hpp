@@ -13,6 +13,8 @@ void register_bench_commands(CLI::App& app);
 void register_run_commands(CLI::App& app);
 void register_study_run_commands(CLI::App& app);
 void register_study_commands(CLI::App& app);
+void register_stats_commands(CLI::App& app);
+void register_metrics_commands(CLI::App& app);
 
 // "a,b,c" -> numbers; throws std::invalid_argument naming the option on a non-number.
 std::vector<double> parse_list(const std::string& option, const std::string& text);

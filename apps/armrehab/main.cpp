@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   armrehab::app::register_run_commands(app);
   armrehab::app::register_study_run_commands(app);
   armrehab::app::register_study_commands(app);
+  armrehab::app::register_stats_commands(app);
+  armrehab::app::register_metrics_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
