@@ -215,7 +215,8 @@ void Executive::tick() {
   const auto run_ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t_begin)
           .count();
-  lateness_.record(wake_lateness_ns_ + run_ns);
+  last_lateness_ns_ = wake_lateness_ns_ + run_ns;
+  lateness_.record(last_lateness_ns_);
   hw_.write(tau_out_);
   for (int i = 0; i < n_; ++i) peak_tau_[i] = std::max(peak_tau_[i], std::abs(tau_out_[i]));
   // The outer tick runs in the same thread, after the inner tick it coincides with.
@@ -244,7 +245,7 @@ void Executive::publish() {
   for (int k = 0; k < 3; ++k) tm.p_ee[k] = data_.mj->site_xpos[3 * robot_.site_ee + k];
   tm.cuff_force = hs_.cuff_force;
   tm.state = supervisor_.state();
-  tm.last_lateness_ns = wake_lateness_ns_;
+  tm.last_lateness_ns = last_lateness_ns_;
   tm.trial = trial_;
   telemetry_.store(tm);
 }

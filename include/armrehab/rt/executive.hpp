@@ -84,7 +84,7 @@ struct Telemetry {
   std::array<double, 3> p_ee{};  // [m], world
   double cuff_force = 0;         // [N]
   safety::SafetyState state = safety::SafetyState::kDisabled;
-  std::int64_t last_lateness_ns = 0;
+  std::int64_t last_lateness_ns = 0;  // the last inner tick's lateness, as in the histogram
   TrialStatus trial;
 };
 
@@ -169,6 +169,7 @@ class Executive {
   bool homed_ = false;
   long overruns_ = 0;
   std::int64_t wake_lateness_ns_ = 0;
+  std::int64_t last_lateness_ns_ = 0;  // the last tick's, as recorded [ns]
   LatenessHistogram lateness_;
 
   SpscQueue<HostCommand, 256> commands_;
