@@ -1,63 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end checks of `armrehab metrics`. Usage: ARMREHAB=path/to/armrehab bash metrics_test.sh
-set -u
-
-if [[ -z "${ARMREHAB:-}" || ! -x "${ARMREHAB}" ]]; then
-  echo "metrics: set ARMREHAB to the armrehab binary (got '${ARMREHAB:-}')" >&2
-  exit 2
-fi
-
-passed=0
-failed=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1${2:+: $2}"; }
-
-run() {
-  "$ARMREHAB" "$@" >"$tmp/out" 2>"$tmp/err"
-  echo $? >"$tmp/rc"
-}
-rc() { cat "$tmp/rc"; }
-
-# expect_json NAME PYTHON ARGS...: exit 0, empty stderr, and PYTHON (with j = stdout JSON) passes.
-expect_json() {
-  local name=$1 code=$2
-  shift 2
-  run "$@"
-  if [[ $(rc) -ne 0 || -s "$tmp/err" ]]; then
-    fail "$name" "exit $(rc), stderr: $(head -c 300 "$tmp/err")"
-    return
-  fi
-  local msg
-  if msg=$(python3 - "$tmp/out" 2>&1 <<EOF
-import json, sys
-with open(sys.argv[1]) as f:
-    j = json.load(f)
-$code
-EOF
-  ); then
-    pass "$name"
-  else
-    fail "$name" "$(echo "$msg" | tail -n 1)"
-  fi
-}
-
-# expect_error NAME ARGS...: non-zero exit, one stderr line "armrehab: error: ...", empty stdout.
-expect_error() {
-  local name=$1
-  shift
-  run "$@"
-  local lines
-  lines=$(wc -l <"$tmp/err")
-  if [[ $(rc) -ne 0 && $lines -eq 1 && ! -s "$tmp/out" ]] &&
-    grep -q '^armrehab: error:' "$tmp/err"; then
-    pass "$name"
-  else
-    fail "$name" "exit $(rc), $lines stderr lines: $(head -c 300 "$tmp/err")"
-  fi
-}
+SUITE=metrics
+source "$(dirname "$0")/lib.sh"
 
 # Gaussian speed profile exp(-5 t^2), t = -1 .. 0.99 step 0.01 (fs = 100 Hz): the reference
 # implementation's test value is SPARC = -1.41403.
@@ -140,5 +84,4 @@ expect_error "recording shorter than 1 s" metrics reach --csv "$tmp/reach_short.
 expect_error "bad target" metrics reach --csv "$tmp/reach.csv" --target 0,0
 expect_error "reach without header" metrics reach --csv "$tmp/gauss.csv" --target 0,0,0
 
-echo "metrics: $passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

@@ -3,52 +3,8 @@
 # a non-zero exit, and no study file created; then every command on a study and their output files.
 # Usage: ARMREHAB=path/to/armrehab bash report_test.sh. The study is STUDY_DB if set, else a
 # one-subject interaction check run here (about 7 s).
-set -u
-
-if [[ -z "${ARMREHAB:-}" || ! -x "${ARMREHAB}" ]]; then
-  echo "report: set ARMREHAB to the armrehab binary (got '${ARMREHAB:-}')" >&2
-  exit 2
-fi
-
-passed=0
-failed=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1${2:+: $2}"; }
-
-run() {
-  "$ARMREHAB" "$@" >"$tmp/out" 2>"$tmp/err"
-  echo $? >"$tmp/rc"
-}
-rc() { cat "$tmp/rc"; }
-
-expect_ok() {
-  local name=$1
-  shift
-  run "$@"
-  if [[ $(rc) -eq 0 && ! -s "$tmp/err" ]]; then
-    pass "$name"
-  else
-    fail "$name" "exit $(rc), stderr: $(head -c 300 "$tmp/err")"
-  fi
-}
-
-# Non-zero exit, exactly one stderr line starting "armrehab: error:", nothing on stdout.
-expect_error() {
-  local name=$1
-  shift
-  run "$@"
-  local lines
-  lines=$(wc -l <"$tmp/err")
-  if [[ $(rc) -ne 0 && $lines -eq 1 && ! -s "$tmp/out" ]] &&
-    head -n 1 "$tmp/err" | grep -q '^armrehab: error:'; then
-    pass "$name"
-  else
-    fail "$name" "exit $(rc), $lines stderr lines: $(head -c 300 "$tmp/err")"
-  fi
-}
+SUITE=report
+source "$(dirname "$0")/lib.sh"
 
 missing="$tmp/missing.db"
 expect_error "export of a missing study" export "$missing" --csv "$tmp/csv"
@@ -97,5 +53,4 @@ else
   fail "a study to report on" "no study at $STUDY_DB"
 fi
 
-echo "report: $passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

@@ -1,73 +1,9 @@
 #!/usr/bin/env bash
 # End-to-end checks of `armrehab stats wilcoxon`.
 # Usage: ARMREHAB=path/to/armrehab bash stats_test.sh
-set -u
-
-if [[ -z "${ARMREHAB:-}" || ! -x "${ARMREHAB}" ]]; then
-  echo "stats: set ARMREHAB to the armrehab binary (got '${ARMREHAB:-}')" >&2
-  exit 2
-fi
-
-passed=0
-failed=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1${2:+: $2}"; }
-
-# run ARGS...: runs the CLI, leaving stdout, stderr and the exit code in $tmp.
-run() {
-  "$ARMREHAB" "$@" >"$tmp/out" 2>"$tmp/err"
-  echo $? >"$tmp/rc"
-}
-rc() { cat "$tmp/rc"; }
-
-# expect_ok NAME ARGS...: exit code 0 and nothing on stderr.
-expect_ok() {
-  local name=$1
-  shift
-  run "$@"
-  if [[ $(rc) -eq 0 && ! -s "$tmp/err" ]]; then
-    pass "$name"
-  else
-    fail "$name" "exit $(rc), stderr: $(head -c 300 "$tmp/err")"
-  fi
-}
-
-# expect_error NAME ARGS...: non-zero exit, exactly one stderr line starting "armrehab: error:",
-# nothing on stdout.
-expect_error() {
-  local name=$1
-  shift
-  run "$@"
-  local lines
-  lines=$(wc -l <"$tmp/err")
-  if [[ $(rc) -ne 0 && $lines -eq 1 && ! -s "$tmp/out" ]] &&
-    head -n 1 "$tmp/err" | grep -q '^armrehab: error:'; then
-    pass "$name"
-  else
-    fail "$name" "exit $(rc), $lines stderr lines: $(head -c 300 "$tmp/err")"
-  fi
-}
-
-# check_json NAME PYTHON: runs PYTHON with j = the JSON of the last stdout; passes if it exits 0.
-check_json() {
-  local name=$1 code=$2
-  local msg
-  if msg=$(python3 - "$tmp/out" 2>&1 <<EOF
-import json, math, sys
-with open(sys.argv[1]) as f:
-    j = json.load(f)
-assert set(j) == {"n", "v", "p_value", "method", "correction"}, sorted(j)
-$code
-EOF
-  ); then
-    pass "$name"
-  else
-    fail "$name" "$(echo "$msg" | tail -n 1)"
-  fi
-}
+SUITE=stats
+JSON_PRELUDE='assert set(j) == {"n", "v", "p_value", "method", "correction"}, sorted(j)'
+source "$(dirname "$0")/lib.sh"
 
 # Hollander & Wolfe depression data, R's example(wilcox.test): V = 40, p = 0.03906 (20/512).
 cat >"$tmp/hw.csv" <<EOF
@@ -135,5 +71,4 @@ expect_error "non-number" stats wilcoxon --csv "$tmp/text.csv"
 run stats wilcoxon
 [[ $(rc) -ne 0 ]] && pass "missing --csv exits non-zero" || fail "missing --csv exits non-zero"
 
-echo "stats: $passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish
