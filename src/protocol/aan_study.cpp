@@ -166,21 +166,8 @@ AanStudy load_aan_study(const std::string& path, int subjects_override,
 }
 
 std::vector<Job> aan_jobs(const AanStudy& s) {
-  std::vector<Job> jobs;
-  for (size_t i = 0; i < s.subjects.size(); ++i) {
-    for (size_t c = 0; c < s.strategies.size(); ++c) {
-      Job j;
-      j.key = s.subjects[i].name + "/" + s.strategies[c];
-      j.subject = static_cast<int>(i);
-      j.condition = s.strategies[c];
-      j.robot = "able";
-      j.controller = "aan";
-      j.seed = job_seed(s.seed, i, c);
-      j.trials = s.trials;
-      jobs.push_back(j);
-    }
-  }
-  return jobs;
+  return subject_condition_jobs(s.seed, subject_names(s.subjects), s.strategies, s.trials,
+                                [](const std::string&) { return std::make_pair(std::string("able"), std::string("aan")); });
 }
 
 std::vector<VecN> aan_corners(const AanStudy& s, const SubjectSpec& subject, double phi) {

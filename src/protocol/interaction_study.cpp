@@ -42,21 +42,8 @@ InteractionStudy load_interaction_study(const std::string& path, int subjects_ov
 }
 
 std::vector<Job> interaction_jobs(const InteractionStudy& s) {
-  std::vector<Job> jobs;
-  for (size_t i = 0; i < s.subjects.size(); ++i) {
-    for (size_t c = 0; c < s.conditions.size(); ++c) {
-      Job j;
-      j.key = s.subjects[i].name + "/" + s.conditions[c];
-      j.subject = static_cast<int>(i);
-      j.condition = s.conditions[c];
-      j.robot = robot_of(s.conditions[c]);
-      j.controller = controller_of(s.conditions[c]);
-      j.seed = job_seed(s.seed, i, c);
-      j.trials = s.trials;
-      jobs.push_back(j);
-    }
-  }
-  return jobs;
+  return subject_condition_jobs(s.seed, subject_names(s.subjects), s.conditions, s.trials,
+                                [](const std::string& c) { return std::make_pair(robot_of(c), controller_of(c)); });
 }
 
 JobFunction interaction_job(const InteractionStudy& study) {

@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 namespace armrehab::protocol {
 namespace {
@@ -41,6 +42,26 @@ std::uint64_t job_seed(std::uint64_t study_seed, std::uint64_t a, std::uint64_t 
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
+}
+
+std::vector<Job> subject_condition_jobs(
+    std::uint64_t study_seed, const std::vector<std::string>& subject_names,
+    const std::vector<std::string>& conditions, int trials,
+    const std::function<std::pair<std::string, std::string>(const std::string&)>& robot_and_controller) {
+  std::vector<Job> jobs;
+  for (size_t i = 0; i < subject_names.size(); ++i) {
+    for (size_t c = 0; c < conditions.size(); ++c) {
+      Job j;
+      j.key = subject_names[i] + "/" + conditions[c];
+      j.subject = static_cast<int>(i);
+      j.condition = conditions[c];
+      std::tie(j.robot, j.controller) = robot_and_controller(conditions[c]);
+      j.seed = job_seed(study_seed, i, c);
+      j.trials = trials;
+      jobs.push_back(j);
+    }
+  }
+  return jobs;
 }
 
 JobContext::JobContext(const Job& job, ResultSink& sink, std::vector<int> completed,

@@ -35,6 +35,12 @@ double draw(std::mt19937_64& rng, const Range& r) {
 
 }  // namespace
 
+std::vector<std::string> subject_names(const std::vector<SubjectSpec>& subjects) {
+  std::vector<std::string> names;
+  for (const auto& s : subjects) names.push_back(s.name);
+  return names;
+}
+
 std::vector<SubjectSpec> read_subjects(const ConfigNode& n, int count_override) {
   std::vector<SubjectSpec> out;
   if (n.has("count")) {

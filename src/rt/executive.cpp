@@ -153,17 +153,15 @@ void Executive::outer_tick() {
   planner_.update(t_ - planner_t0_, in_.q_r, in_.dq_r);
   controller_.outer_update(in_);
   ticks_since_outer_ = 0;
-  publish();
+  const Telemetry& tm = publish();
   TickRecord rec;
-  rec.t = t_;
-  for (int i = 0; i < n_; ++i) {
-    rec.q[i] = in_.q[i];
-    rec.dq[i] = in_.dq[i];
-    rec.tau[i] = tau_out_[i];
-    rec.q_r[i] = in_.q_r[i];
-  }
-  rec.cuff_force = hs_.cuff_force;
-  rec.state = supervisor_.state();
+  rec.t = tm.t;
+  rec.q = tm.q;
+  rec.dq = tm.dq;
+  rec.tau = tm.tau;
+  rec.q_r = tm.q_r;
+  rec.cuff_force = tm.cuff_force;
+  rec.state = tm.state;
   records_.try_push(rec);
 }
 
@@ -229,8 +227,8 @@ void Executive::tick() {
   t_ = t0_ + static_cast<double>(tick_) / config_.inner_rate;
 }
 
-void Executive::publish() {
-  Telemetry tm;
+const Telemetry& Executive::publish() {
+  Telemetry& tm = published_;
   tm.t = t_;
   tm.tick = tick_;
   tm.n = n_;
@@ -248,6 +246,7 @@ void Executive::publish() {
   tm.last_lateness_ns = last_lateness_ns_;
   tm.trial = trial_;
   telemetry_.store(tm);
+  return tm;
 }
 
 void Executive::run_lockstep(double seconds) {

@@ -24,16 +24,18 @@ StudySink::StudySink(StudyStore& store, StudyInfo info) : store_(store), info_(s
 }
 
 std::int64_t StudySink::subject_id(const protocol::Job& job) {
+  if (const auto it = subject_ids_.find(job.subject); it != subject_ids_.end()) return it->second;
   const protocol::SubjectSpec& s = info_.subjects.at(job.subject);
   SubjectRecord r;
   r.name = s.name;
   r.body_mass = s.body_mass;
   r.height = s.height;
   r.parameters_json = subject_json(s);
-  return store_.ensure_subject(r);
+  return subject_ids_[job.subject] = store_.ensure_subject(r);
 }
 
 std::int64_t StudySink::session_id(const protocol::Job& job) {
+  if (const auto it = session_ids_.find(job.key); it != session_ids_.end()) return it->second;
   SessionRecord r;
   r.subject_id = subject_id(job);
   r.job_key = job.key;
@@ -45,7 +47,7 @@ std::int64_t StudySink::session_id(const protocol::Job& job) {
   r.seed = job.seed;
   r.created_unix = std::chrono::duration<double>(
                        std::chrono::system_clock::now().time_since_epoch()).count();
-  return store_.ensure_session(r);
+  return session_ids_[job.key] = store_.ensure_session(r);
 }
 
 std::vector<int> StudySink::open_job(const protocol::Job& job) {

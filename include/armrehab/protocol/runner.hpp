@@ -37,6 +37,14 @@ struct ClaimCheck {
 // each job's randomness is its own whatever the order or the number of workers.
 std::uint64_t job_seed(std::uint64_t study_seed, std::uint64_t a, std::uint64_t b = 0);
 
+// One job per subject and condition, in that order, keyed "SUBJECT/CONDITION" and seeded by
+// job_seed(study_seed, subject, condition); robot_and_controller names each condition's robot and
+// controller for the record.
+std::vector<Job> subject_condition_jobs(
+    std::uint64_t study_seed, const std::vector<std::string>& subject_names,
+    const std::vector<std::string>& conditions, int trials,
+    const std::function<std::pair<std::string, std::string>(const std::string&)>& robot_and_controller);
+
 struct SignalData {
   std::string channel, unit;
   double rate_hz = 0;

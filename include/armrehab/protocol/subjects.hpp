@@ -21,5 +21,6 @@ struct SubjectSpec {
 // {count, seed, body_mass: {mean, sd, min, max}, height: {...}, motor_noise: {...}}; a count
 // given on the command line (> 0) overrides the configuration's.
 std::vector<SubjectSpec> read_subjects(const ConfigNode& subjects, int count_override = 0);
+std::vector<std::string> subject_names(const std::vector<SubjectSpec>& subjects);
 
 }  // namespace armrehab::protocol

@@ -139,7 +139,7 @@ class Executive {
   void outer_tick();
   void handle_command(const HostCommand& c);
   void end_trial(bool complete);
-  void publish();
+  const Telemetry& publish();  // stores the snapshot for the host and returns it
 
   ExecutiveConfig config_;
   HardwareInterface& hw_;
@@ -179,6 +179,7 @@ class Executive {
   std::atomic<bool> running_{false};
   std::vector<std::string> rt_warnings_;
   Seqlock<Telemetry> telemetry_;
+  Telemetry published_;  // the last snapshot, also the source of the tick record
 };
 
 }  // namespace armrehab::rt

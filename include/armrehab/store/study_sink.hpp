@@ -4,6 +4,7 @@
 // workers share one connection behind a mutex (a trial's simulation takes far longer than its
 // write).
 
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -34,12 +35,15 @@ class StudySink final : public protocol::ResultSink {
   void commit(const protocol::Job& job, const protocol::TrialOutput& trial) override;
 
  private:
+  // Ids from the store, looked up (or added) once per subject and job.
   std::int64_t subject_id(const protocol::Job& job);
   std::int64_t session_id(const protocol::Job& job);
 
   StudyStore& store_;
   StudyInfo info_;
   std::mutex mutex_;
+  std::map<int, std::int64_t> subject_ids_;          // by Job::subject
+  std::map<std::string, std::int64_t> session_ids_;  // by Job::key
 };
 
 // Converts the runner's claims to the store's.
