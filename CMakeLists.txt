@@ -92,7 +92,7 @@ add_library(armrehab_testing INTERFACE)
 target_link_libraries(armrehab_testing INTERFACE armrehab_alloc_probe GTest::gtest)
 
 # One test program per layer: tests/<area>/*_test.cpp.
-foreach(area model sim control safety rt human protocol analysis store report)
+foreach(area model sim control safety rt human protocol analysis store report server)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${area}/*_test.cpp)
   if(test_sources)
     add_executable(${area}_tests ${test_sources})
@@ -107,16 +107,14 @@ target_link_libraries(store_crash_writer PRIVATE armrehab_store)
 add_dependencies(store_tests store_crash_writer)
 target_compile_definitions(store_tests PRIVATE ARMREHAB_CRASH_WRITER="$<TARGET_FILE:store_crash_writer>")
 
-add_test(NAME cli_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
-         bash ${CMAKE_SOURCE_DIR}/tests/e2e/cli_test.sh)
-add_test(NAME study_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
-         bash ${CMAKE_SOURCE_DIR}/tests/e2e/study_test.sh)
-add_test(NAME report_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
-         bash ${CMAKE_SOURCE_DIR}/tests/e2e/report_test.sh)
-add_test(NAME stats_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
-         bash ${CMAKE_SOURCE_DIR}/tests/e2e/stats_test.sh)
-add_test(NAME metrics_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
-         bash ${CMAKE_SOURCE_DIR}/tests/e2e/metrics_test.sh)
+# End-to-end scripts: tests/e2e/<name>_test.sh runs as the CTest test <name>_e2e.
+file(GLOB ARMREHAB_E2E_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/e2e/*_test.sh)
+foreach(script ${ARMREHAB_E2E_SCRIPTS})
+  get_filename_component(stem ${script} NAME_WE)
+  string(REGEX REPLACE "_test$" "" stem ${stem})
+  add_test(NAME ${stem}_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
+           ARMREHAB_SOURCE_DIR=${CMAKE_SOURCE_DIR} bash ${script})
+endforeach()
 
 # One benchmark program per bench/<area>_bench.cpp.
 file(GLOB ARMREHAB_BENCHES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*_bench.cpp)
