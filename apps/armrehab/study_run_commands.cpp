@@ -11,6 +11,7 @@
 #include "armrehab/analysis/descriptive.hpp"
 #include "armrehab/protocol/aan_study.hpp"
 #include "armrehab/protocol/interaction_study.hpp"
+#include "armrehab/protocol/transparency_study.hpp"
 #include "armrehab/report/study_report.hpp"
 #include "armrehab/store/study_sink.hpp"
 #include "commands.hpp"
@@ -176,6 +177,38 @@ void study_aan(const StudyOptions& o, bool extensions) {
   finish_study(o, study.name, r, store::to_claims(protocol::aan_claims(study, m)), out);
 }
 
+void study_transparency(const StudyOptions& o, int repetitions) {
+  const protocol::TransparencyStudy study = protocol::load_transparency_study(o.config, o.subjects, repetitions);
+  const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
+                               protocol::transparency_jobs(study), protocol::transparency_job(study),
+                               protocol::transparency_metric_units());
+  const protocol::TransparencySummary s = protocol::summarize_transparency(report::reach_records(*r.store));
+  // Summary: per condition and metric, the median, and against Free the change, V and p.
+  nlohmann::json out;
+  for (const auto& [cond, medians] : s.median) {
+    for (const auto& [m, med] : medians) {
+      nlohmann::json& j = out["conditions"][cond][m];
+      j["median"] = number_or_null(med);
+      const auto c = s.vs_free.find(cond);
+      if (c == s.vs_free.end() || !c->second.count(m)) continue;
+      const protocol::MetricComparison& mc = c->second.at(m);
+      j["percent_change"] = number_or_null(mc.percent_change);
+      j["absolute_change"] = number_or_null(mc.absolute_change);
+      j["pairs"] = mc.pairs;
+      if (mc.tested) {
+        j["v"] = mc.test.v;
+        j["p_value"] = mc.test.p_value;
+        j["n"] = mc.test.n;
+        j["method"] = mc.test.method;
+      } else {
+        j["v"] = nullptr;
+        j["p_value"] = nullptr;
+      }
+    }
+  }
+  finish_study(o, study.name, r, store::to_claims(protocol::transparency_claims(s)), out);
+}
+
 // The main job's last step: each study's report, one index linking them with every claim, and
 // the claims table on the terminal.
 void report_all(const std::string& out, const std::vector<std::string>& dbs) {
@@ -220,6 +253,13 @@ void register_study_run_commands(CLI::App& app) {
   static bool extensions = false;
   aan->add_flag("--extensions", extensions, "also run the extensions SJB_PJ and BLEND");
   aan->callback([] { study_aan(o, extensions); });
+  auto* tr = study->add_subcommand("transparency",
+                                   "The transparency evaluation of seed 004 (studies/transparency.yaml)");
+  add_common(tr);
+  static int repetitions = 0;
+  tr->add_option("--repetitions", repetitions, "repetitions per target (default: the configuration's)")
+      ->check(CLI::Range(1, 100));
+  tr->callback([] { study_transparency(o, repetitions); });
 
   auto* all = app.add_subcommand("report-all", "Reports of several studies, one index and the claims table");
   static std::string out = "out/report";

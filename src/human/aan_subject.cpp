@@ -22,27 +22,21 @@ void validate(const AanSubjectParams& p) {
 
 AanSubject::AanSubject(const model::RobotModel& arm, const control::JointPath& intended,
                        const AanSubjectParams& params, double dt)
-    : arm_(arm), intended_(intended), p_(params), dt_(dt), rng_(params.seed) {
+    : arm_(arm), intended_(intended), p_(params) {
   validate(params);
   if (arm.kind != model::ChainKind::kArm) throw std::invalid_argument("subject: needs the arm model");
   if (!(dt > 0)) throw std::invalid_argument("subject: dt must be > 0");
   data_ = model::make_data(arm);
-  const size_t len = static_cast<size_t>(std::lround(p_.delay / dt)) + 1;
-  q_line_.assign(len, sim::Vec4::Zero());
-  dq_line_.assign(len, sim::Vec4::Zero());
+  line_ = StateDelayLine(p_.delay, dt);
+  noise_ = SignalDependentNoise(p_.noise, p_.noise_tau, dt, p_.seed);
   qi_ = dqi_ = qi_now_ = dqi_now_ = q_ = VecN::Zero(4);
 }
 
 sim::Vec4 AanSubject::torque(const sim::PlantOutput& out) {
   // Delay line: the newest state in, the state of d seconds ago out.
-  const size_t len = q_line_.size();
-  q_line_[head_] = out.q_arm;
-  dq_line_[head_] = out.dq_arm;
-  if (filled_ < len) ++filled_;
-  const size_t oldest = filled_ < len ? 0 : (head_ + 1) % len;
-  const sim::Vec4& qd = q_line_[oldest];
-  const sim::Vec4& dqd = dq_line_[oldest];
-  head_ = (head_ + 1) % len;
+  line_.push(out.q_arm, out.dq_arm);
+  const sim::Vec4& qd = line_.q();
+  const sim::Vec4& dqd = line_.dq();
   // Intention now (intrinsic part) and at the time the delayed state was sensed (reflex part).
   intended_.sample(out.t, qi_now_, dqi_now_);
   intended_.sample(out.t - p_.delay, qi_, dqi_);
@@ -51,9 +45,6 @@ sim::Vec4 AanSubject::torque(const sim::PlantOutput& out) {
   model::set_configuration(arm_, data_, q_);
   const VecN& g = model::gravity(arm_, data_);
   sim::Vec4 tau;
-  // First-order low-pass y += a (x - y); x scaled so that y's standard deviation is c |tau_0|.
-  const double a = dt_ / (dt_ + p_.noise_tau);
-  const double gain = std::sqrt((2.0 - a) / a);
   for (int i = 0; i < 4; ++i) {
     const double r = p_.reflex_fraction;
     const double tau0 =
@@ -61,12 +52,7 @@ sim::Vec4 AanSubject::torque(const sim::PlantOutput& out) {
         (1 - r) * (p_.stiffness[i] * (qi_now_[i] - out.q_arm[i]) +
                    p_.damping[i] * (dqi_now_[i] - out.dq_arm[i])) +
         r * (p_.stiffness[i] * (qi_[i] - qd[i]) + p_.damping[i] * (dqi_[i] - dqd[i]));
-    // Signal-dependent noise, low-passed.
-    const double u1 = (static_cast<double>(rng_()) + 0.5) / 18446744073709551616.0;
-    const double u2 = (static_cast<double>(rng_()) + 0.5) / 18446744073709551616.0;
-    const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
-    noise_[i] += a * (p_.noise * std::abs(tau0) * gain * z - noise_[i]);
-    tau[i] = tau0 + noise_[i];
+    tau[i] = tau0 + noise_.next(i, tau0);
   }
   return tau;
 }

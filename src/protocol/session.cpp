@@ -30,7 +30,9 @@ double inner_rate(model::RobotKind robot) {
 }
 
 void validate(const SessionConfig& c) {
-  if (c.robot == model::RobotKind::kNone) throw std::invalid_argument("session: robot must be able or emu");
+  if (c.robot == model::RobotKind::kNone && !c.with_subject) {
+    throw std::invalid_argument("session: robot none (the free arm) needs the subject");
+  }
   if (c.controller != "transparent" && c.controller != "joint_impedance") {
     throw std::invalid_argument("session: controller '" + c.controller +
                                 "' is not transparent or joint_impedance");
@@ -41,8 +43,13 @@ void validate(const SessionConfig& c) {
   }
 }
 
-Session::Session(const SessionConfig& c, const SessionParts& parts) : config_(c) {
+Session::Session(const SessionConfig& c, const SessionParts& parts)
+    : config_(c), on_sample_(parts.on_sample), sample_period_(parts.sample_period) {
   validate(c);
+  if (!(parts.sample_period >= 1e-4 && parts.sample_period <= 1)) {
+    throw std::invalid_argument("session: sample_period " + std::to_string(parts.sample_period) +
+                                " s is outside [1e-4, 1] s");
+  }
   const model::Anthropometrics arm = model::anthropometrics(c.body_mass, c.height);
   sim::PlantConfig pc;
   pc.scene = model::make_scene(c.robot, c.with_subject, arm);
@@ -71,6 +78,14 @@ Session::Session(const SessionConfig& c, const SessionParts& parts) : config_(c)
   } else {
     subject_ = std::make_unique<human::PostureSubject>(arm_model_, q0, sp);
   }
+  // The sample instants must fall on ticks (the free arm: on plant steps).
+  const double period = c.robot == model::RobotKind::kNone ? plant_->dt() : 1.0 / inner_rate(c.robot);
+  const double ratio = sample_period_ / period;
+  if (std::abs(ratio - std::round(ratio)) > 1e-6) {
+    throw std::invalid_argument("session: sample_period " + std::to_string(sample_period_) +
+                                " s is not a multiple of the tick " + std::to_string(period) + " s");
+  }
+  if (c.robot == model::RobotKind::kNone) return;  // the free arm: no robot side
 
   const model::ChainKind chain =
       c.robot == model::RobotKind::kEmu ? model::ChainKind::kEmu : model::ChainKind::kAble;
@@ -119,7 +134,34 @@ void Session::drain(SessionResult& r) {
   }
 }
 
+SessionResult Session::run_free() {
+  SessionResult r;
+  const auto w0 = std::chrono::steady_clock::now();
+  const VecN no_robot;
+  last_wrist_ = plant_->output().p_wrist;
+  if (on_sample_) on_sample_(plant_->output());
+  const long steps_per_sample = std::lround(sample_period_ / plant_->dt());
+  const long samples = std::lround(config_.duration / sample_period_);
+  for (long k = 0; k < samples; ++k) {
+    for (long j = 0; j < steps_per_sample; ++j) {
+      const sim::Vec4 tau = subject_->torque(plant_->output());
+      plant_->step(no_robot, tau);
+    }
+    const Vec3 w = plant_->output().p_wrist;
+    r.wrist_travel += (w - last_wrist_).norm();
+    last_wrist_ = w;
+    if (on_sample_) on_sample_(plant_->output());
+  }
+  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  r.ticks = samples * steps_per_sample;
+  r.inner_rate = 1.0 / plant_->dt();
+  r.sim_time = plant_->output().t;
+  r.final_state = safety::SafetyState::kDisabled;
+  return r;
+}
+
 SessionResult Session::run() {
+  if (!has_robot()) return run_free();
   SessionResult r;
   executive_->start();
   executive_->post({rt::HostCommandType::kEnable});
@@ -130,20 +172,23 @@ SessionResult Session::run() {
     while (executive_->running()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
       drain(r);
+      if (on_sample_) on_sample_(plant_->output());
     }
     r.warnings = executive_->join_realtime();
     // The loop fell back where a privilege was refused: say so, outside the loop.
     for (const std::string& w : r.warnings) spdlog::warn("realtime: {}", w);
   } else {
     // Lockstep in slices, the host side draining between them.
-    const double slice = 0.01;
+    const double slice = sample_period_;
     const long slices = std::lround(config_.duration / slice);
+    if (on_sample_) on_sample_(plant_->output());
     for (long k = 0; k < slices; ++k) {
       executive_->run_lockstep(slice);
       drain(r);
       const Vec3 w = plant_->output().p_wrist;
       r.wrist_travel += (w - last_wrist_).norm();
       last_wrist_ = w;
+      if (on_sample_) on_sample_(plant_->output());
     }
   }
   drain(r);

@@ -149,7 +149,23 @@ void Plant::reset(const VecN& q_robot, const Vec3& q_wrist, const Vec4& q_arm) {
   saturated_steps_ = 0;
   out_.tau.setZero();
   for (auto& c : out_.cuff) c = CuffWrench{};
+  strap_cuffs();
   sense(true);
+}
+
+void Plant::strap_cuffs() {
+  const mjData* d = data_.get();
+  for (Cuff& c : cuffs_) {
+    c.offset.setZero();
+    c.r_offset.setIdentity();
+    if (!config_.scene.strap_at_reset) continue;
+    const Eigen::Map<const Vec3> p_r(d->site_xpos + 3 * c.robot_site);
+    const Eigen::Map<const Vec3> p_a(d->site_xpos + 3 * c.arm_site);
+    const Eigen::Map<const RowMat3> r_r(d->site_xmat + 9 * c.robot_site);
+    const Eigen::Map<const RowMat3> r_a(d->site_xmat + 9 * c.arm_site);
+    c.offset = r_r.transpose() * (p_a - p_r);
+    c.r_offset = r_r.transpose() * r_a;
+  }
 }
 
 void Plant::reset_aligned(const Vec4& q_arm) {
@@ -202,16 +218,16 @@ void Plant::apply_cuffs() {
     const Eigen::Map<const Vec3> p_a(d->site_xpos + 3 * c.arm_site);
     const Eigen::Map<const RowMat3> r_r(d->site_xmat + 9 * c.robot_site);
     const Eigen::Map<const RowMat3> r_a(d->site_xmat + 9 * c.arm_site);
-    // Rotation error of the arm frame against the robot frame, world coordinates:
-    // r = vee(skew(R_R R_A')), equal to sin(angle) axis.
-    const Mat3 e = r_r * r_a.transpose();
+    // Rotation error of the arm frame against its rest frame R_R R_off, world coordinates:
+    // r = vee(skew(R_R R_off R_A')), equal to sin(angle) axis.
+    const Mat3 e = r_r * c.r_offset * r_a.transpose();
     const Vec3 rot = 0.5 * Vec3(e(2, 1) - e(1, 2), e(0, 2) - e(2, 0), e(1, 0) - e(0, 1));
     // F_A = k (p_R - p_A) + d (v_R - v_A); tau_A = k_r rot + d_r (w_R - w_A).
     Vec6 dv = Vec6::Zero();  // [linear; angular]
     for (int r = 0; r < 6; ++r)
       for (int v = 0; v < nv; ++v) dv[r] += (jr(r, v) - ja(r, v)) * qvel[v];
     CuffWrench& w = out_.cuff[k];
-    w.force = c.params.k_lin * (p_r - p_a) + c.params.d_lin * dv.head<3>();
+    w.force = c.params.k_lin * (p_r + r_r * c.offset - p_a) + c.params.d_lin * dv.head<3>();
     w.torque = c.params.k_rot * rot + c.params.d_rot * dv.tail<3>();
     Vec6 wrench;
     wrench << w.force, w.torque;

@@ -544,3 +544,31 @@ INSTANTIATE_TEST_SUITE_P(Scenes, TimeStep,
 
 }  // namespace
 }  // namespace armrehab::sim
+
+namespace armrehab::sim {
+namespace {
+
+// Strapping at reset: a 2 cm misaligned exoskeleton starts without preload when strapped where
+// the arm sits, and with the cuff spring's k |offset| otherwise.
+TEST(PlantCuffs, StrapAtResetRemovesThePreloadOfAMisalignment) {
+  const model::Anthropometrics a = model::anthropometrics(75, 1.75);
+  const Vec4 q0(0.1, 0.4, 0.1, 1.0);
+  double force[2];
+  for (int strap = 0; strap < 2; ++strap) {
+    PlantConfig pc;
+    pc.scene = model::make_scene(model::RobotKind::kAble, true, a);
+    pc.scene.able_misalignment = Vec3(0, 0, 0.02);
+    pc.scene.strap_at_reset = strap == 1;
+    Plant plant(pc);
+    plant.reset_aligned(q0);
+    const VecN zero = VecN::Zero(plant.n_robot());
+    plant.step(zero, Vec4::Zero());
+    force[strap] = plant.output().cuff[0].force.norm();
+  }
+  // Unstrapped: the upper-arm cuff spring stretched by the 2 cm offset (k = 2000 N/m: 40 N).
+  EXPECT_NEAR(force[0], 2000.0 * 0.02, 2.0);
+  EXPECT_LT(force[1], 0.05);
+}
+
+}  // namespace
+}  // namespace armrehab::sim

@@ -14,10 +14,9 @@
 
 #include <array>
 #include <cstdint>
-#include <random>
-#include <vector>
 
 #include "armrehab/control/joint_path.hpp"
+#include "armrehab/human/motor_noise.hpp"
 #include "armrehab/model/robot_model.hpp"
 #include "armrehab/sim/arm_driver.hpp"
 
@@ -48,13 +47,9 @@ class AanSubject final : public sim::ArmDriver {
   const model::RobotModel& arm_;
   const control::JointPath& intended_;
   AanSubjectParams p_;
-  double dt_;
   model::RobotData data_;
-  std::vector<sim::Vec4> q_line_, dq_line_;  // delay line of measured states
-  size_t head_ = 0;
-  size_t filled_ = 0;
-  std::mt19937_64 rng_;
-  sim::Vec4 noise_ = sim::Vec4::Zero();
+  StateDelayLine line_;
+  SignalDependentNoise noise_;
   VecN qi_, dqi_, qi_now_, dqi_now_, q_;
 };
 

@@ -50,6 +50,10 @@ struct SceneSpec {
   CuffParams cuff_ua;  // ABLE upper-arm cuff
   CuffParams cuff_fa;  // ABLE forearm cuff
   CuffParams splint{4000.0, 30.0, 10.0, 0.1};  // EMU wrist splint
+  // true: the cuffs are strapped where the arm sits at each reset, so a misaligned exoskeleton
+  // starts without preload (the rest pose of each cuff spring is the arm site's pose relative to
+  // the robot site then). false: the rest pose is the robot site itself (docs/models.md).
+  bool strap_at_reset = false;
 
   double timestep = 1e-4;  // plant time step [s]
 };

@@ -34,6 +34,8 @@ struct SessionConfig {
   bool keep_log = false;                   // keep every outer-tick TickRecord in the result
   bool with_subject = true;                // false: the robot alone, no arm in the scene
 };
+// robot = none is the free arm: the subject alone, stepped at 10 kHz, no controller, supervisor
+// or executive (the "Free" condition of seed 004, section III).
 
 struct SessionResult {
   std::vector<safety::SafetyEvent> events;
@@ -65,6 +67,11 @@ struct SessionParts {
   std::function<std::unique_ptr<rt::Planner>()> planner;
   std::optional<sim::Vec4> start_posture;  // arm joints [rad]; the robot alone starts there too
   std::function<void(model::SceneSpec&)> scene;  // adjusts the scene (time step, misalignment)
+  // Called with the plant's output every sample_period of simulated time from the start (in
+  // lockstep exactly at its multiples; in realtime mode as the host drains), e.g. by an external
+  // tracker. sample_period in [1e-4, 1] s; it is also the lockstep slice.
+  std::function<void(const sim::PlantOutput&)> on_sample;
+  double sample_period = 0.01;
 };
 
 // The assembled stack. Construction allocates and may throw; run() drives it.
@@ -83,9 +90,13 @@ class Session {
   control::Controller& controller() { return *controller_; }
   sim::ArmDriver& subject() { return *subject_; }
   const SessionConfig& config() const { return config_; }
+  // False for the free arm (robot = none): then executive(), controller() and robot() are not
+  // available.
+  bool has_robot() const { return executive_ != nullptr; }
 
  private:
   void drain(SessionResult& r);
+  SessionResult run_free();
 
   SessionConfig config_;
   std::unique_ptr<sim::Plant> plant_;
@@ -99,6 +110,8 @@ class Session {
   std::unique_ptr<rt::SimHardware> hardware_;
   std::unique_ptr<rt::Executive> executive_;
   Vec3 last_wrist_ = Vec3::Zero();
+  std::function<void(const sim::PlantOutput&)> on_sample_;
+  double sample_period_ = 0.01;
 };
 
 // Session(config).run().

@@ -102,7 +102,10 @@ class Plant {
   struct Cuff {
     int robot_site = -1, arm_site = -1, robot_body = -1, arm_body = -1;
     model::CuffParams params;
+    Vec3 offset = Vec3::Zero();      // rest position of the arm site, robot site frame [m]
+    Mat3 r_offset = Mat3::Identity();  // rest orientation of the arm site, robot site frame
   };
+  void strap_cuffs();
   void read_robot_state(VecN& q, VecN& dq) const;
   void write_robot_state(const VecN& q);
   void apply_cuffs();

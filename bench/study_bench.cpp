@@ -1,0 +1,60 @@
+// The transparency study's cost: one subject, one repetition of the six targets, per condition
+// (seconds per 2 s trial: free arm, EMU at 10 kHz, ABLE at 1 kHz) and the whole small study with 1
+// and 2 workers. The full study is 5 subjects x 60 trials x 3 conditions: multiply the per-trial
+// figures by 300 each, divided by the workers' speed-up.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+
+#include "armrehab/protocol/transparency_study.hpp"
+
+namespace {
+
+using namespace armrehab::protocol;
+
+class NullSink final : public ResultSink {
+ public:
+  std::vector<int> open_job(const Job&) override { return {}; }
+  std::optional<GainState> resume_gains(const Job&) override { return std::nullopt; }
+  void commit(const Job&, const TrialOutput&) override {}
+};
+
+const char* kConditions[] = {"free", "emu", "exoskeleton"};
+
+void BM_TransparencyCondition(benchmark::State& state) {
+  const TransparencyStudy s = load_transparency_study("", 1, 1);
+  std::vector<Job> jobs = transparency_jobs(s);
+  const std::string cond = kConditions[state.range(0)];
+  std::erase_if(jobs, [&](const Job& j) { return j.condition != cond; });
+  RunnerOptions o;
+  o.workers = 1;
+  o.progress = false;
+  for (auto _ : state) {
+    NullSink sink;
+    const RunReport r = run_jobs(jobs, transparency_job(s), sink, o);
+    benchmark::DoNotOptimize(r.trials_done);
+  }
+  state.SetLabel(cond);
+  state.counters["s_per_trial"] =
+      benchmark::Counter(static_cast<double>(s.targets.size()), benchmark::Counter::kIsIterationInvariantRate |
+                                                                  benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TransparencyCondition)->DenseRange(0, 2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
+
+void BM_TransparencySmallStudy(benchmark::State& state) {
+  const TransparencyStudy s = load_transparency_study("", 1, 1);
+  RunnerOptions o;
+  o.workers = static_cast<int>(state.range(0));
+  o.progress = false;
+  for (auto _ : state) {
+    NullSink sink;
+    const RunReport r = run_jobs(transparency_jobs(s), transparency_job(s), sink, o);
+    benchmark::DoNotOptimize(r.trials_done);
+  }
+  state.counters["trials"] = 18;
+}
+BENCHMARK(BM_TransparencySmallStudy)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();

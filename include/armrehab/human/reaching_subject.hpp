@@ -1,0 +1,85 @@
+#pragma once
+// The virtual subject of the transparency study (seed 004, section III): a reach of the wrist
+// from a start to a target in a planned time, then a hold.
+//
+// Plan. The wrist follows a minimum-jerk path (Flash and Hogan 1985) along the straight line
+//   w(t) = w_0 + (w_T - w_0) s(tau),  s = 10 tau^3 - 15 tau^4 + 6 tau^5,  tau = (t - t_on) / T,
+// held at w_0 before the onset t_on and at w_T after it. Inverse kinematics at the start's swivel
+// angle (model::chain_ik) turns it into the intended joint trajectory q_d(t), sampled on a 1 ms
+// grid; dq_d and ddq_d are central differences of that grid.
+//
+// Command. The subject knows only their own arm (not the robot):
+//   tau = ID_arm(q_d, dq_d, ddq_d)                                   (feed-forward)
+//       + (1 - r) [K (q_d(t) - q(t)) + B (dq_d(t) - dq(t))]           (intrinsic, no delay)
+//       + r [K (q_d(t - d) - q(t - d)) + B (dq_d(t - d) - dq(t - d))]  (reflex, delayed by d)
+//       + n(t)                                                        (signal-dependent noise)
+// ID_arm the inverse dynamics of the subject's arm model (MuJoCo mj_inverse: inertia, Coriolis,
+// gravity, the joints' passive stiffness and damping), K and B joint stiffness and damping of
+// the order of Shadmehr and Mussa-Ivaldi (1994), n the noise of Harris and Wolpert (1998) with
+// standard deviation c |tau_0|. Parameters and sources: docs/subjects.md.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "armrehab/human/motor_noise.hpp"
+#include "armrehab/model/chain_ik.hpp"
+#include "armrehab/model/robot_model.hpp"
+#include "armrehab/sim/arm_driver.hpp"
+
+namespace armrehab::human {
+
+struct ReachPlan {
+  Vec3 start = Vec3::Zero();   // wrist start, shoulder frame [m]
+  Vec3 target = Vec3::Zero();  // wrist target [m]
+  double swivel = 0;           // swivel angle kept during the reach [rad]
+  double onset = 0.5;          // t_on [s], >= 0
+  double duration = 1.0;       // T [s], in [0.2, 5]
+};
+
+struct ReachingSubjectParams {
+  std::array<double, 4> stiffness{20, 20, 10, 10};    // K [N m/rad], each in [0, 200]
+  std::array<double, 4> damping{2.0, 2.0, 1.0, 1.0};  // B [N m s/rad], each in [0, 20]
+  double delay = 0.05;                                // d [s], in [0, 0.2]
+  double reflex_fraction = 0.5;                       // r, in [0, 1]
+  double noise = 0.05;                                // c, in [0, 1]
+  double noise_tau = 0.03;                            // [s], in (0, 1]
+  std::uint64_t seed = 1;
+};
+
+void validate(const ReachingSubjectParams& p);
+
+// The wrist geometry of an arm model: shoulder centre to elbow, and the wrist from the elbow in
+// the forearm frame, read off the model's sites at the zero posture.
+model::ChainGeometry wrist_geometry(const model::RobotModel& arm);
+
+class ReachingSubject final : public sim::ArmDriver {
+ public:
+  // arm: the subject's own arm model (kArm). dt: the plant step [s]. Throws std::invalid_argument
+  // on bad parameters or when a point of the path is out of the arm's reach. Allocates.
+  ReachingSubject(const model::RobotModel& arm, const ReachPlan& plan,
+                  const ReachingSubjectParams& params, double dt);
+  // Real-time safe.
+  sim::Vec4 torque(const sim::PlantOutput& out) override;
+
+  // The intended joint state at t (grid interpolation) [rad], [rad/s].
+  void intended(double t, sim::Vec4& q, sim::Vec4& dq) const;
+  // The feed-forward torque at t [N m].
+  sim::Vec4 feedforward(double t) const;
+  const sim::Vec4& start_posture() const { return q_grid_.front(); }
+  // The planned wrist position at t [m].
+  Vec3 planned_wrist(double t) const;
+
+ private:
+  // Grid index and fraction of t.
+  void locate(double t, size_t& k, double& f) const;
+
+  ReachPlan plan_;
+  ReachingSubjectParams p_;
+  double h_ = 1e-3;  // grid step [s]
+  std::vector<sim::Vec4> q_grid_, dq_grid_, ff_grid_;
+  StateDelayLine line_;
+  SignalDependentNoise noise_;
+};
+
+}  // namespace armrehab::human

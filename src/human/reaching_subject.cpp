@@ -1,0 +1,152 @@
+#include "armrehab/human/reaching_subject.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+namespace armrehab::human {
+namespace {
+
+double min_jerk(double tau) {
+  if (tau <= 0) return 0;
+  if (tau >= 1) return 1;
+  return tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+}
+
+}  // namespace
+
+void validate(const ReachingSubjectParams& p) {
+  auto fail = [](const std::string& f, double v, const std::string& r) {
+    throw std::invalid_argument("subject." + f + " = " + std::to_string(v) + " is outside " + r);
+  };
+  for (int i = 0; i < 4; ++i) {
+    if (!(p.stiffness[i] >= 0 && p.stiffness[i] <= 200)) fail("stiffness", p.stiffness[i], "[0, 200] N m/rad");
+    if (!(p.damping[i] >= 0 && p.damping[i] <= 20)) fail("damping", p.damping[i], "[0, 20] N m s/rad");
+  }
+  if (!(p.delay >= 0 && p.delay <= 0.2)) fail("delay", p.delay, "[0, 0.2] s");
+  if (!(p.reflex_fraction >= 0 && p.reflex_fraction <= 1)) fail("reflex_fraction", p.reflex_fraction, "[0, 1]");
+  if (!(p.noise >= 0 && p.noise <= 1)) fail("noise", p.noise, "[0, 1]");
+  if (!(p.noise_tau > 0 && p.noise_tau <= 1)) fail("noise_tau", p.noise_tau, "(0, 1] s");
+}
+
+model::ChainGeometry wrist_geometry(const model::RobotModel& arm) {
+  if (arm.kind != model::ChainKind::kArm) throw std::invalid_argument("wrist_geometry: needs the arm model");
+  model::RobotData d = model::make_data(arm);
+  model::set_configuration(arm, d, VecN::Zero(4));
+  const Vec3 s = model::frame_position(arm, d, arm.site_shoulder);
+  const Vec3 e = model::frame_position(arm, d, arm.site_elbow);
+  const Vec3 w = model::frame_position(arm, d, arm.site_wrist);
+  model::ChainGeometry g;
+  g.l_ua = (e - s).norm();
+  g.t_f = w - e;  // the forearm frame is the world frame at the zero posture
+  return g;
+}
+
+ReachingSubject::ReachingSubject(const model::RobotModel& arm, const ReachPlan& plan,
+                                 const ReachingSubjectParams& params, double dt)
+    : plan_(plan), p_(params) {
+  validate(params);
+  if (arm.kind != model::ChainKind::kArm) throw std::invalid_argument("subject: needs the arm model");
+  if (!(dt > 0)) throw std::invalid_argument("subject: dt must be > 0");
+  if (!(plan.onset >= 0 && plan.onset <= 60)) {
+    throw std::invalid_argument("reach: onset " + std::to_string(plan.onset) + " s is outside [0, 60] s");
+  }
+  if (!(plan.duration >= 0.2 && plan.duration <= 5)) {
+    throw std::invalid_argument("reach: duration " + std::to_string(plan.duration) + " s is outside [0.2, 5] s");
+  }
+  if (!plan.start.allFinite() || !plan.target.allFinite() || !std::isfinite(plan.swivel)) {
+    throw std::invalid_argument("reach: start, target and swivel must be finite");
+  }
+  const model::ChainGeometry g = wrist_geometry(arm);
+  // The intended joint trajectory: IK of the planned wrist on the grid, one step past each end so
+  // that the central differences are defined everywhere.
+  const size_t n = static_cast<size_t>(std::ceil((plan.onset + plan.duration) / h_)) + 3;
+  std::vector<sim::Vec4> q(n + 2);
+  for (size_t k = 0; k < n + 2; ++k) {
+    const double t = (static_cast<double>(k) - 1.0) * h_;
+    const auto sol = model::chain_ik(g, planned_wrist(t), plan.swivel);
+    if (!sol) {
+      throw std::invalid_argument("reach: the wrist path leaves the arm's reach at t = " + std::to_string(t) + " s");
+    }
+    q[k] = *sol;
+  }
+  q_grid_.resize(n);
+  dq_grid_.resize(n);
+  ff_grid_.resize(n);
+  model::RobotData data = model::make_data(arm);
+  const mjModel* m = arm.mj.get();
+  mjData* d = data.mj.get();
+  if (m->nq != 4 || m->nv != 4) throw std::invalid_argument("subject: the arm model must have 4 hinges");
+  for (size_t k = 0; k < n; ++k) {
+    const sim::Vec4 qk = q[k + 1];
+    const sim::Vec4 dqk = (q[k + 2] - q[k]) / (2 * h_);
+    const sim::Vec4 ddqk = (q[k + 2] - 2 * q[k + 1] + q[k]) / (h_ * h_);
+    q_grid_[k] = qk;
+    dq_grid_[k] = dqk;
+    for (int i = 0; i < 4; ++i) {
+      d->qpos[i] = qk[i];
+      d->qvel[i] = dqk[i];
+      d->qacc[i] = ddqk[i];
+    }
+    mj_inverse(m, d);
+    for (int i = 0; i < 4; ++i) ff_grid_[k][i] = d->qfrc_inverse[i];
+  }
+  line_ = StateDelayLine(p_.delay, dt);
+  noise_ = SignalDependentNoise(p_.noise, p_.noise_tau, dt, p_.seed);
+}
+
+Vec3 ReachingSubject::planned_wrist(double t) const {
+  return plan_.start + (plan_.target - plan_.start) * min_jerk((t - plan_.onset) / plan_.duration);
+}
+
+void ReachingSubject::locate(double t, size_t& k, double& f) const {
+  const double x = std::max(t, 0.0) / h_;
+  const size_t last = q_grid_.size() - 1;
+  if (x >= static_cast<double>(last)) {
+    k = last;
+    f = 0;
+    return;
+  }
+  k = static_cast<size_t>(x);
+  f = x - static_cast<double>(k);
+}
+
+void ReachingSubject::intended(double t, sim::Vec4& q, sim::Vec4& dq) const {
+  size_t k;
+  double f;
+  locate(t, k, f);
+  const size_t k1 = std::min(k + 1, q_grid_.size() - 1);
+  q = (1 - f) * q_grid_[k] + f * q_grid_[k1];
+  dq = (1 - f) * dq_grid_[k] + f * dq_grid_[k1];
+}
+
+sim::Vec4 ReachingSubject::feedforward(double t) const {
+  size_t k;
+  double f;
+  locate(t, k, f);
+  const size_t k1 = std::min(k + 1, ff_grid_.size() - 1);
+  return (1 - f) * ff_grid_[k] + f * ff_grid_[k1];
+}
+
+sim::Vec4 ReachingSubject::torque(const sim::PlantOutput& out) {
+  line_.push(out.q_arm, out.dq_arm);
+  sim::Vec4 qd, dqd, qd_then, dqd_then;
+  intended(out.t, qd, dqd);
+  intended(out.t - p_.delay, qd_then, dqd_then);
+  const sim::Vec4 ff = feedforward(out.t);
+  const double r = p_.reflex_fraction;
+  sim::Vec4 tau;
+  for (int i = 0; i < 4; ++i) {
+    const double tau0 = ff[i] +
+                        (1 - r) * (p_.stiffness[i] * (qd[i] - out.q_arm[i]) +
+                                   p_.damping[i] * (dqd[i] - out.dq_arm[i])) +
+                        r * (p_.stiffness[i] * (qd_then[i] - line_.q()[i]) +
+                             p_.damping[i] * (dqd_then[i] - line_.dq()[i]));
+    tau[i] = tau0 + noise_.next(i, tau0);
+  }
+  return tau;
+}
+
+}  // namespace armrehab::human
