@@ -123,6 +123,8 @@ void validate(const SafetyLimits& L) {
   require_positive("heartbeat_timeout_s", L.heartbeat_timeout_s);
   if (L.overrun_budget < 0)
     fail("overrun_budget", static_cast<double>(L.overrun_budget), "[0, inf)");
+  if (!(L.overrun_window_s >= 0 && L.overrun_window_s <= 3600))
+    fail("overrun_window_s", L.overrun_window_s, "[0, 3600] s");
   require_positive("actuator_tolerance", L.actuator_tolerance);
   require_ticks("actuator_persist_ticks", L.actuator_persist_ticks);
   require_nonnegative("stop_damping", L.stop_damping);
@@ -212,7 +214,10 @@ SafetyLimits default_limits(const model::RobotModel& robot, double inner_dt) {
   L.outer_watchdog_ticks = ticks(0.05);
   L.actuator_persist_ticks = ticks(0.02);
   L.heartbeat_timeout_s = 0.5;
-  L.overrun_budget = 10;
+  // 20 ms of late ticks per second may pass (a VM's descheduling of a few ms); the outer
+  // watchdog (50 ms) stops the robot for a single long stall.
+  L.overrun_budget = std::max<long>(10, ticks(0.02));
+  L.overrun_window_s = 1.0;
   L.stop_damping = 2.0;
   L.ramp_time = 0.05;
   return L;
@@ -240,7 +245,7 @@ void Supervisor::activate() {
   pot_ticks_.fill(0);
   actuator_ticks_.fill(0);
   stale_ticks_ = 0;
-  overrun_base_ = 0;
+  overrun_level_ = 0;
   overrun_base_valid_ = false;
   last_overruns_ = 0;
   out_.setZero(n);
@@ -381,15 +386,21 @@ void Supervisor::evaluate(const SafetyInput& in, const VecN& tau_cmd) {
   }
   const double hb = in.seconds_since_heartbeat;
   if (hb > L.heartbeat_timeout_s) set(Cause::kHeartbeatLoss, -1, hb, L.heartbeat_timeout_s);
-  if (!overrun_base_valid_ || in.overruns < overrun_base_) {
-    overrun_base_ = in.overruns;
+  if (!overrun_base_valid_ || in.overruns < last_overruns_) {
+    // The first input, or a counter that restarted: start from it with an empty bucket.
+    last_overruns_ = in.overruns;
+    overrun_level_ = 0;
     overrun_base_valid_ = true;
   }
+  // The bucket: new overruns in, a steady drain out (none with a window <= 0).
+  overrun_level_ += static_cast<double>(in.overruns - last_overruns_);
+  if (L.overrun_window_s > 0) {
+    overrun_level_ = std::max(0.0, overrun_level_ - static_cast<double>(L.overrun_budget) * L.inner_dt /
+                                                        L.overrun_window_s);
+  }
   last_overruns_ = in.overruns;
-  const long overruns = in.overruns - overrun_base_;
-  if (overruns > L.overrun_budget) {
-    set(Cause::kOverrunBudget, -1, static_cast<double>(overruns),
-        static_cast<double>(L.overrun_budget));
+  if (overrun_level_ > static_cast<double>(L.overrun_budget)) {
+    set(Cause::kOverrunBudget, -1, overrun_level_, static_cast<double>(L.overrun_budget));
   }
 }
 
@@ -529,7 +540,7 @@ bool Supervisor::request_reset(double t) {
   record(t, SafetyState::kDisabled, Cause::kResetRequest, -1, 0.0, 0.0);
   state_ = SafetyState::kDisabled;
   stop_cause_ = Cause::kNone;
-  overrun_base_ = last_overruns_;
+  overrun_level_ = 0;  // a reset renews the budget
   cond_[idx(Cause::kOverrunBudget)] = Condition{};
   return true;
 }

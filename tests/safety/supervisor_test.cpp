@@ -644,6 +644,38 @@ TEST(SupervisorChecks, EncoderJumpAllowanceGrowsWithMissedSamples) {
   EXPECT_EQ(s.stop_cause(), Cause::kEncoderJump);
 }
 
+// The default budget is a leaky bucket: a steady rate at the budget per window passes, a burst
+// above it or a higher steady rate stops the robot.
+TEST(SupervisorChecks, OverrunBudgetIsALeakyBucket) {
+  SafetyLimits L = test_limits();
+  L.overrun_budget = 10;
+  L.overrun_window_s = 1.0;
+  const int per_second = static_cast<int>(std::lround(1.0 / L.inner_dt));
+  auto run = [&](int burst, int every_ticks, double seconds) {
+    Supervisor s;
+    enable(s, L);
+    SafetyInput in = nominal();
+    long overruns = 0;
+    for (int k = 1; k <= static_cast<int>(seconds * per_second); ++k) {
+      if (k % every_ticks == 0) overruns += burst;
+      in.overruns = overruns;
+      s.update(in, VecN::Zero(4));
+      if (s.state() != SafetyState::kEnabled) return s.stop_cause();
+    }
+    return Cause::kNone;
+  };
+  EXPECT_EQ(run(5, per_second / 2, 10.0), Cause::kNone);            // 10 per s: the drain keeps up
+  EXPECT_EQ(run(9, per_second, 10.0), Cause::kNone);                // 9 at once, every second
+  EXPECT_EQ(run(11, per_second, 2.0), Cause::kOverrunBudget);       // one burst above the budget
+  EXPECT_EQ(run(8, per_second / 2, 10.0), Cause::kOverrunBudget);   // 16 per s: the bucket fills
+  // The defaults of a 10 kHz robot: 20 ms of late ticks (200) per second.
+  const model::SceneSpec spec = model::make_scene(model::RobotKind::kEmu, true, model::anthropometrics(75, 1.75));
+  const model::RobotModel emu = model::build_robot_model(model::ChainKind::kEmu, spec);
+  const SafetyLimits d = default_limits(emu, 1e-4);
+  EXPECT_EQ(d.overrun_budget, 200);
+  EXPECT_DOUBLE_EQ(d.overrun_window_s, 1.0);
+}
+
 TEST(SupervisorChecks, ResetRenewsTheOverrunBudget) {
   Supervisor s;
   enable(s, test_limits());

@@ -72,7 +72,7 @@ enum class Cause {
   kNotHomed,          // enable without homing, or homing lost while enabled
   kOuterWatchdog,     // ticks_since_outer > outer_watchdog_ticks
   kHeartbeatLoss,     // seconds_since_heartbeat > heartbeat_timeout_s
-  kOverrunBudget,     // tick overruns since activate/reset > overrun_budget
+  kOverrunBudget,     // tick overruns in the leaky bucket > overrun_budget
   kNoInput,           // enable requested before the first update()
   // Fault checks (-> Fault).
   kNonFiniteSensor,  // NaN or inf in q, dq, q_pot, ee_speed, cuff_force or tau_gravity
@@ -107,7 +107,11 @@ struct SafetyLimits {
   int pot_persist_ticks = 20;         // ticks in a row beyond pot_tolerance before a stop
   int outer_watchdog_ticks = 50;      // inner ticks allowed without an outer tick
   double heartbeat_timeout_s = 0.5;   // host heartbeat timeout [s]
-  long overrun_budget = 10;           // tick overruns allowed since activate/reset
+  // Overrun budget, a leaky bucket: each tick overrun adds 1, the bucket drains at
+  // overrun_budget / overrun_window_s per second, and more than overrun_budget in it stops the
+  // robot. A window <= 0 never drains: then it counts the overruns since activate/reset.
+  long overrun_budget = 10;           // [ticks]
+  double overrun_window_s = 0.0;      // [s]
   double actuator_tolerance = 1.0;    // allowed |tau_measured - tau written| [N m], plus 10 %
   int actuator_persist_ticks = 20;    // ticks in a row beyond it before a fault
   double stop_damping = 2.0;          // D [N m s/rad]
@@ -221,7 +225,7 @@ class Supervisor {
   std::array<int, kMaxDof> pot_ticks_{};
   std::array<int, kMaxDof> actuator_ticks_{};
   int stale_ticks_ = 0;  // ticks in a row without a fresh sample
-  long overrun_base_ = 0;
+  double overrun_level_ = 0;  // the leaky bucket [ticks]
   bool overrun_base_valid_ = false;
   long last_overruns_ = 0;
 
