@@ -14,7 +14,7 @@ echo
 
 # Each study: the `armrehab study` sub-command and its store.
 studies=()
-for entry in interaction:interaction_check aan:aan_comparison transparency:transparency; do
+for entry in interaction:interaction_check aan:aan_comparison transparency:transparency arm-support:arm_support; do
   command=${entry%%:*}
   db=out/${entry#*:}.db
   echo "== Study: $command -> $db =="

@@ -35,12 +35,16 @@ void print_text(const protocol::SessionConfig& c, const protocol::SessionResult&
     std::printf("  safety t=%.4f s: %s -> %s (%s)\n", e.t, safety::to_string(e.from),
                 safety::to_string(e.to), safety::to_string(e.cause));
   }
+  for (const auto& n : r.notices) {
+    std::printf("  controller t=%.4f s: %s (value %.4g, limit %.4g)\n", n.t, n.what, n.value, n.limit);
+  }
   std::printf("  final state: %s\n", safety::to_string(r.final_state));
 }
 
 void run(const std::string& robot, const std::string& controller, double duration, bool realtime,
-         bool fifo, const std::vector<std::string>& faults, std::uint64_t seed, bool text) {
+         bool fifo, const std::vector<std::string>& faults, std::uint64_t seed, bool text, double support) {
   protocol::SessionConfig c;
+  c.support_level = support;
   c.robot = model::robot_kind_from_string(robot);
   c.controller = controller;
   c.duration = duration;
@@ -63,6 +67,10 @@ void run(const std::string& robot, const std::string& controller, double duratio
                                     {"joint", e.joint},
                                     {"value", e.value},
                                     {"limit", e.limit}});
+  }
+  out["controller_notices"] = nlohmann::json::array();
+  for (const auto& n : r.notices) {
+    out["controller_notices"].push_back({{"time", n.t}, {"what", n.what}, {"value", n.value}, {"limit", n.limit}});
   }
   out["final_state"] = safety::to_string(r.final_state);
   out["peak_torque"] = to_json_vec(r.peak_torque);
@@ -89,17 +97,20 @@ void register_run_commands(CLI::App& app) {
   static std::vector<std::string> faults;
   static std::uint64_t seed = 1;
   cmd->add_option("--robot", robot, "emu or able")->required();
-  cmd->add_option("--controller", controller, "transparent or joint_impedance")->required();
+  cmd->add_option("--controller", controller, "transparent, joint_impedance or arm_support (EMU)")->required();
+  static double support = 1.0;
+  cmd->add_option("--support", support, "arm_support: support level in [0, 1] (default 1)")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--duration", duration, "seconds of session")->required();
   cmd->add_flag("--realtime", realtime, "pace on the wall clock (default: lockstep)");
   cmd->add_flag("--fifo", fifo, "realtime: ask for SCHED_FIFO");
   cmd->add_option("--fault", faults, "TYPE@SECONDS[:JOINT], repeatable (joint 1 by default): nan_encoder, encoder_jump, "
                                      "frozen_encoder, velocity_spike, dead_actuator, read_timeout, "
-                                     "heartbeat_loss, outer_overrun, nan_command, runaway");
+                                     "heartbeat_loss, outer_overrun, nan_command, runaway, tracker_loss, tracker_freeze, "
+                                     "tracker_offset");
   static bool text = false;
   cmd->add_option("--seed", seed, "random seed");
   cmd->add_flag("--text", text, "print a readable summary instead of JSON");
-  cmd->callback([] { run(robot, controller, duration, realtime, fifo, faults, seed, text); });
+  cmd->callback([] { run(robot, controller, duration, realtime, fifo, faults, seed, text, support); });
 }
 
 }  // namespace armrehab::app

@@ -10,6 +10,7 @@
 
 #include "armrehab/analysis/descriptive.hpp"
 #include "armrehab/protocol/aan_study.hpp"
+#include "armrehab/protocol/arm_support_study.hpp"
 #include "armrehab/protocol/interaction_study.hpp"
 #include "armrehab/protocol/transparency_study.hpp"
 #include "armrehab/report/study_report.hpp"
@@ -209,6 +210,34 @@ void study_transparency(const StudyOptions& o, int repetitions) {
   finish_study(o, study.name, r, store::to_claims(protocol::transparency_claims(s)), out);
 }
 
+void study_arm_support(const StudyOptions& o) {
+  const protocol::ArmSupportStudy study = protocol::load_arm_support_study(o.config, o.subjects);
+  const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
+                               protocol::arm_support_jobs(study), protocol::arm_support_job(study),
+                               protocol::arm_support_metric_units());
+  std::map<std::int64_t, std::string> names;
+  for (const auto& s : r.store->subjects()) names[s.id] = s.name;
+  protocol::SupportMetrics m;
+  for (const auto& session : r.store->sessions()) {
+    auto& trials = m[session.condition][names[session.subject_id]];
+    for (const auto& t : r.store->trials(session.id)) {
+      if (t.status == store::TrialStatus::kComplete) trials.push_back(t.metrics);
+    }
+  }
+  // Summary: per condition and metric, the median over subjects and trials.
+  nlohmann::json out;
+  for (const auto& [cond, subjects] : m) {
+    std::map<std::string, std::vector<double>> values;
+    for (const auto& [subject, trials] : subjects)
+      for (const auto& t : trials)
+        for (const auto& [k, v] : t) values[k].push_back(v);
+    for (const auto& [k, v] : values) {
+      out["conditions"][cond][k] = {{"median", number_or_null(analysis::quantile(v, 0.5))}, {"n", v.size()}};
+    }
+  }
+  finish_study(o, study.name, r, store::to_claims(protocol::arm_support_claims(study, m)), out);
+}
+
 // The main job's last step: each study's report, one index linking them with every claim, and
 // the claims table on the terminal.
 void report_all(const std::string& out, const std::vector<std::string>& dbs) {
@@ -260,6 +289,10 @@ void register_study_run_commands(CLI::App& app) {
   tr->add_option("--repetitions", repetitions, "repetitions per target (default: the configuration's)")
       ->check(CLI::Range(1, 100));
   tr->callback([] { study_transparency(o, repetitions); });
+  auto* as = study->add_subcommand("arm-support",
+                                   "The arm-weight support validation on the EMU (studies/arm_support.yaml)");
+  add_common(as);
+  as->callback([] { study_arm_support(o); });
 
   auto* all = app.add_subcommand("report-all", "Reports of several studies, one index and the claims table");
   static std::string out = "out/report";

@@ -29,6 +29,7 @@ void validate(const ReachingSubjectParams& p) {
   if (!(p.reflex_fraction >= 0 && p.reflex_fraction <= 1)) fail("reflex_fraction", p.reflex_fraction, "[0, 1]");
   if (!(p.noise >= 0 && p.noise <= 1)) fail("noise", p.noise, "[0, 1]");
   if (!(p.noise_tau > 0 && p.noise_tau <= 1)) fail("noise_tau", p.noise_tau, "(0, 1] s");
+  if (!(p.gravity_fraction >= 0 && p.gravity_fraction <= 1)) fail("gravity_fraction", p.gravity_fraction, "[0, 1]");
 }
 
 model::ChainGeometry wrist_geometry(const model::RobotModel& arm) {
@@ -79,6 +80,7 @@ ReachingSubject::ReachingSubject(const model::RobotModel& arm, const ReachPlan& 
   const mjModel* m = arm.mj.get();
   mjData* d = data.mj.get();
   if (m->nq != 4 || m->nv != 4) throw std::invalid_argument("subject: the arm model must have 4 hinges");
+  model::RobotData gd = model::make_data(arm);  // the gravity part alone, for gravity_fraction
   for (size_t k = 0; k < n; ++k) {
     const sim::Vec4 qk = q[k + 1];
     const sim::Vec4 dqk = (q[k + 2] - q[k]) / (2 * h_);
@@ -92,6 +94,10 @@ ReachingSubject::ReachingSubject(const model::RobotModel& arm, const ReachPlan& 
     }
     mj_inverse(m, d);
     for (int i = 0; i < 4; ++i) ff_grid_[k][i] = d->qfrc_inverse[i];
+    if (p_.gravity_fraction < 1) {
+      model::set_configuration(arm, gd, VecN(qk));
+      ff_grid_[k] -= (1 - p_.gravity_fraction) * sim::Vec4(model::gravity(arm, gd));
+    }
   }
   line_ = StateDelayLine(p_.delay, dt);
   noise_ = SignalDependentNoise(p_.noise, p_.noise_tau, dt, p_.seed);

@@ -1,5 +1,6 @@
 #include "armrehab/protocol/session.hpp"
 
+#include "armrehab/control/arm_support.hpp"
 #include "armrehab/control/joint_impedance.hpp"
 #include "armrehab/human/posture_subject.hpp"
 
@@ -33,10 +34,17 @@ void validate(const SessionConfig& c) {
   if (c.robot == model::RobotKind::kNone && !c.with_subject) {
     throw std::invalid_argument("session: robot none (the free arm) needs the subject");
   }
-  if (c.controller != "transparent" && c.controller != "joint_impedance") {
+  if (c.controller != "transparent" && c.controller != "joint_impedance" && c.controller != "arm_support") {
     throw std::invalid_argument("session: controller '" + c.controller +
-                                "' is not transparent or joint_impedance");
+                                "' is not transparent, joint_impedance or arm_support");
   }
+  if (c.controller == "arm_support" && (c.robot != model::RobotKind::kEmu || !c.with_subject)) {
+    throw std::invalid_argument("session: arm_support needs the EMU with the subject attached");
+  }
+  if (!(c.support_level >= 0 && c.support_level <= 1)) {
+    throw std::invalid_argument("session: support_level " + std::to_string(c.support_level) + " is outside [0, 1]");
+  }
+  sim::validate(c.elbow_tracker);
   if (!(c.duration > 0 && c.duration <= 3600)) {
     throw std::invalid_argument("session: duration " + std::to_string(c.duration) +
                                 " s is outside (0, 3600] s");
@@ -92,6 +100,13 @@ Session::Session(const SessionConfig& c, const SessionParts& parts)
   robot_ = model::build_robot_model(chain, pc.scene);
   if (parts.controller) {
     controller_ = parts.controller(robot_);
+  } else if (c.controller == "arm_support") {
+    control::ArmSupportParams ap;
+    ap.arm = control::arm_weight_params(arm);
+    ap.lengths = control::arm_lengths(arm);
+    ap.shoulder = Vec3::Zero();  // the world origin is the calibrated shoulder centre
+    ap.support = c.support_level;
+    controller_ = std::make_unique<control::ArmSupport>(ap);
   } else {
     control::JointImpedanceParams jp = control::transparent_params(robot_.n);
     if (c.controller == "joint_impedance") {
@@ -115,11 +130,19 @@ Session::Session(const SessionConfig& c, const SessionParts& parts)
   }
   for (const std::string& f : c.faults) faults_.schedule(f);
   hardware_ = std::make_unique<rt::SimHardware>(*plant_, 1.0 / rate, subject_.get(), &faults_);
+  if (parts.elbow_tracker) {
+    hardware_->fit_elbow_tracker(*parts.elbow_tracker);
+  } else if (c.controller == "arm_support") {
+    sim::TrackerParams tp = c.elbow_tracker;
+    tp.seed ^= c.seed * 0x9e3779b97f4a7c15ULL;  // the sensor's noise is the session's own
+    hardware_->fit_elbow_tracker(tp);
+  }
 
   rt::ExecutiveConfig ec;
   ec.inner_rate = rate;
   ec.outer_rate = 1000.0;
   ec.realtime.fifo = c.fifo;
+  ec.host_heartbeat = c.host_heartbeat;
   executive_ = std::make_unique<rt::Executive>(ec, *hardware_, robot_, *controller_, supervisor_,
                                                *planner_, &faults_);
 }
@@ -127,6 +150,8 @@ Session::Session(const SessionConfig& c, const SessionParts& parts)
 void Session::drain(SessionResult& r) {
   safety::SafetyEvent e;
   while (executive_->pop_event(e)) r.events.push_back(e);
+  control::ControllerNotice notice;
+  while (executive_->pop_notice(notice)) r.notices.push_back(notice);
   rt::TickRecord rec;
   while (executive_->pop_record(rec)) {
     r.peak_cuff_force = std::max(r.peak_cuff_force, rec.cuff_force);

@@ -147,10 +147,101 @@ std::vector<Job> transparency_jobs(const TransparencyStudy& s) {
   });
 }
 
+TrialOutput run_reach_trial(const TransparencyStudy& study, const SubjectSpec& subject,
+                            const ReachTrialSpec& spec, std::uint64_t seed) {
+  const ReachStart start = reach_start(study, subject);
+  const ReachTarget& target = study.targets.at(spec.target);
+  human::ReachPlan plan;
+  plan.start = start.wrist;
+  plan.target = start.wrist + target.offset;
+  plan.swivel = start.swivel;
+  plan.onset = study.onset;
+  plan.duration = study.movement_time;
+  human::ReachingSubjectParams sp = study.subject;
+  sp.noise = subject.motor_noise;
+  sp.seed = job_seed(seed, 1);
+  sp.gravity_fraction = spec.gravity_fraction;
+
+  SessionConfig c;
+  c.robot = spec.robot;
+  c.controller = spec.controller;
+  c.support_level = spec.support_level;
+  c.duration = study.onset + study.record_time;
+  c.body_mass = subject.body_mass;
+  c.height = subject.height;
+  c.seed = seed;
+  c.keep_log = true;
+  SessionParts parts;
+  const double dt = study.timestep;
+  const Vec3 mis = spec.robot == model::RobotKind::kAble ? study.exo_misalignment : Vec3::Zero();
+  parts.scene = [dt, mis](model::SceneSpec& scene) {
+    scene.timestep = dt;
+    scene.able_misalignment = mis;
+    scene.strap_at_reset = true;  // strapped in at the start posture: no preload
+  };
+  parts.start_posture = study.start_posture;
+  parts.subject = [plan, sp, dt](const model::RobotModel& arm) {
+    return std::make_unique<human::ReachingSubject>(arm, plan, sp, dt);
+  };
+  parts.planner = [] { return std::make_unique<rt::HoldPlanner>(0, 0.0, 0.0); };
+  // The tracker on the wrist, sampled at its own rate; the recording starts at the go.
+  sim::TrackerParams tp = study.tracker;
+  tp.seed = job_seed(seed, 2);
+  sim::Tracker tracker(tp);
+  analysis::Trajectory traj;
+  traj.fs = tp.rate;
+  const double t_go = study.onset;
+  bool first = true;
+  parts.sample_period = 1.0 / tp.rate;
+  parts.on_sample = [&](const sim::PlantOutput& out) {
+    if (!tracker.observe(out.t, out.p_wrist)) return;
+    const sim::TrackerReading& r = tracker.latest();
+    if (r.t_sample < t_go - 1e-9) return;
+    if (first) traj.t0 = r.t_sample - t_go;
+    first = false;
+    traj.p.push_back(r.p);
+  };
+  Session session(c, parts);
+  const SessionResult r = session.run();
+
+  TrialOutput out;
+  out.phase = target.name;
+  out.t_end = r.sim_time;
+  long trips = 0;
+  for (const auto& e : r.events) trips += e.cause != safety::Cause::kEnableRequest;
+  out.events = r.events;
+  out.notices = r.notices;
+  out.aborted = trips > 0;
+  if (!out.aborted) {
+    try {
+      out.metrics = reach_metrics(study, traj, plan.target);
+    } catch (const std::invalid_argument&) {
+      // A movement the metrics cannot measure (e.g. no motion): kept as aborted, with events.
+      out.aborted = true;
+    }
+  }
+  double rms = 0;
+  for (const auto& rec : r.log) rms += rec.cuff_force * rec.cuff_force;
+  out.metrics["rms_cuff_force"] = r.log.empty() ? 0.0 : std::sqrt(rms / r.log.size());
+  out.metrics["peak_cuff_force"] = r.peak_cuff_force;
+  out.metrics["target"] = spec.target;
+  const char* axis[3] = {"wrist_x", "wrist_y", "wrist_z"};
+  for (int i = 0; i < 3; ++i) {
+    SignalData sd{axis[i], "m", tp.rate, {}};
+    for (const Vec3& p : traj.p) sd.samples.push_back(p[i]);
+    out.signals.push_back(std::move(sd));
+  }
+  if (!r.log.empty()) {
+    SignalData f{"cuff_force", "N", 1000.0, {}};
+    for (const auto& rec : r.log) f.samples.push_back(rec.cuff_force);
+    out.signals.push_back(std::move(f));
+  }
+  return out;
+}
+
 JobFunction transparency_job(const TransparencyStudy& study) {
   return [study](const Job& job, JobContext& ctx) {
     const SubjectSpec& subject = study.subjects.at(job.subject);
-    const ReachStart start = reach_start(study, subject);
     const double trial_time = study.onset + study.record_time;
     double t_total = 0;
     for (int k = 1; k <= job.trials; ++k) {
@@ -159,93 +250,15 @@ JobFunction transparency_job(const TransparencyStudy& study) {
         t_total += trial_time;
         continue;
       }
-      const ReachTarget& target = study.targets[target_of(study, k)];
-      human::ReachPlan plan;
-      plan.start = start.wrist;
-      plan.target = start.wrist + target.offset;
-      plan.swivel = start.swivel;
-      plan.onset = study.onset;
-      plan.duration = study.movement_time;
-      human::ReachingSubjectParams sp = study.subject;
-      sp.noise = subject.motor_noise;
-      sp.seed = job_seed(job.seed, k, 1);
-
-      SessionConfig c;
-      c.robot = robot_of(job.condition);
-      c.controller = "transparent";
-      c.duration = trial_time;
-      c.body_mass = subject.body_mass;
-      c.height = subject.height;
-      c.seed = job_seed(job.seed, k);
-      c.keep_log = true;
-      SessionParts parts;
-      const double dt = study.timestep;
-      const Vec3 mis = job.condition == "exoskeleton" ? study.exo_misalignment : Vec3::Zero();
-      parts.scene = [dt, mis](model::SceneSpec& scene) {
-        scene.timestep = dt;
-        scene.able_misalignment = mis;
-        scene.strap_at_reset = true;  // strapped in at the start posture: no preload
-      };
-      parts.start_posture = study.start_posture;
-      parts.subject = [plan, sp, dt](const model::RobotModel& arm) {
-        return std::make_unique<human::ReachingSubject>(arm, plan, sp, dt);
-      };
-      parts.planner = [] { return std::make_unique<rt::HoldPlanner>(0, 0.0, 0.0); };
-      // The tracker on the wrist, sampled at its own rate; the recording starts at the go.
-      sim::TrackerParams tp = study.tracker;
-      tp.seed = job_seed(job.seed, k, 2);
-      sim::Tracker tracker(tp);
-      analysis::Trajectory traj;
-      traj.fs = tp.rate;
-      const double t_go = study.onset;
-      bool first = true;
-      parts.sample_period = 1.0 / tp.rate;
-      parts.on_sample = [&](const sim::PlantOutput& out) {
-        if (!tracker.observe(out.t, out.p_wrist)) return;
-        const sim::TrackerReading& r = tracker.latest();
-        if (r.t_sample < t_go - 1e-9) return;
-        if (first) traj.t0 = r.t_sample - t_go;
-        first = false;
-        traj.p.push_back(r.p);
-      };
-      Session session(c, parts);
-      const SessionResult r = session.run();
-
-      TrialOutput out;
+      ReachTrialSpec spec;
+      spec.robot = robot_of(job.condition);
+      spec.target = target_of(study, k);
+      TrialOutput out = run_reach_trial(study, subject, spec, job_seed(job.seed, k));
       out.index = k;
-      out.phase = target.name;
-      out.t_start = t_total;
-      out.t_end = t_total + r.sim_time;
-      t_total = out.t_end;
-      long trips = 0;
-      for (const auto& e : r.events) trips += e.cause != safety::Cause::kEnableRequest;
-      out.events = r.events;
-      out.aborted = trips > 0;
-      if (!out.aborted) {
-        try {
-          out.metrics = reach_metrics(study, traj, plan.target);
-        } catch (const std::invalid_argument&) {
-          // A movement the metrics cannot measure (e.g. no motion): kept as aborted, with events.
-          out.aborted = true;
-        }
-      }
-      double rms = 0;
-      for (const auto& rec : r.log) rms += rec.cuff_force * rec.cuff_force;
-      out.metrics["rms_cuff_force"] = r.log.empty() ? 0.0 : std::sqrt(rms / r.log.size());
-      out.metrics["peak_cuff_force"] = r.peak_cuff_force;
-      out.metrics["target"] = target_of(study, k);
       out.metrics["repetition"] = repetition_of(study, k);
-      const char* axis[3] = {"wrist_x", "wrist_y", "wrist_z"};
-      for (int i = 0; i < 3; ++i) {
-        SignalData sd{axis[i], "m", tp.rate, {}};
-        for (const Vec3& p : traj.p) sd.samples.push_back(p[i]);
-        out.signals.push_back(std::move(sd));
-      }
-      if (!r.log.empty()) {
-        SignalData f{"cuff_force", "N", 1000.0, {}};
-        for (const auto& rec : r.log) f.samples.push_back(rec.cuff_force);
-        out.signals.push_back(std::move(f));
-      }
+      out.t_start = t_total;
+      out.t_end += t_total;
+      t_total = out.t_end;
       ctx.commit(out);
     }
   };

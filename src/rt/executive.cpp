@@ -1,5 +1,6 @@
 #include "armrehab/rt/executive.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -18,6 +19,7 @@ Executive::Executive(const ExecutiveConfig& config, HardwareInterface& hardware,
       supervisor_(supervisor),
       planner_(planner),
       faults_(faults) {
+  set_ = dynamic_cast<control::ControllerSet*>(&controller);
   const double ratio = config.inner_rate / config.outer_rate;
   outer_every_ = static_cast<int>(std::lround(ratio));
   if (!(config.inner_rate >= 100 && config.inner_rate <= 40000) || outer_every_ < 1 ||
@@ -65,6 +67,7 @@ void Executive::start(int homing_samples) {
   in_.q = hs_.q + offset_;
   in_.dq = hs_.dq;
   if (robot_.n_passive > 0) in_.q_passive = hs_.q_passive;
+  in_.elbow = hs_.elbow;
   // Session time runs on from the hardware's clock, so that events and samples share one clock.
   t0_ = hs_.t;
   t_ = t0_;
@@ -116,6 +119,22 @@ void Executive::handle_command(const HostCommand& c) {
     case HostCommandType::kStopTrial:
       if (trial_.running) end_trial(false);
       break;
+    case HostCommandType::kSetParameter:
+      // Validated again here, whatever the host checked: a finite value, clamped to the range.
+      if (std::isfinite(c.value) && c.index >= 0 && c.index < controller_.parameter_count()) {
+        const control::ParameterSpec p = controller_.parameter(c.index);
+        controller_.set_parameter(c.index, std::min(std::max(c.value, p.min), p.max));
+      }
+      break;
+    case HostCommandType::kSelectController:
+      // Never inside a trial; the new law starts about the measured posture, as at enable.
+      if (set_ && !trial_.running && c.index >= 0 && c.index < set_->size()) {
+        planner_.reset(in_.q);
+        planner_t0_ = t_;
+        planner_.update(0.0, in_.q_r, in_.dq_r);
+        set_->select(c.index, in_);
+      }
+      break;
   }
 }
 
@@ -152,6 +171,9 @@ void Executive::outer_tick() {
   }
   planner_.update(t_ - planner_t0_, in_.q_r, in_.dq_r);
   controller_.outer_update(in_);
+  // The law's notices go to the host with the events (dropped, and counted, if the host lags).
+  control::ControllerNotice notice;
+  while (controller_.pop_notice(notice)) notices_.try_push(notice);
   ticks_since_outer_ = 0;
   const Telemetry& tm = publish();
   TickRecord rec;
@@ -173,6 +195,7 @@ void Executive::tick() {
     in_.q = hs_.q + offset_;
     in_.dq = hs_.dq;
     if (robot_.n_passive > 0) in_.q_passive = hs_.q_passive;
+    in_.elbow = hs_.elbow;
   }
   in_.t = t_;
   // Safety quantities from the controller-side model: gravity at q and end-effector speed.
@@ -241,6 +264,9 @@ const Telemetry& Executive::publish() {
     tm.kd[i] = controller_.kd()[i];
   }
   for (int k = 0; k < 3; ++k) tm.p_ee[k] = data_.mj->site_xpos[3 * robot_.site_ee + k];
+  for (int k = 0; k < 3; ++k) tm.q_passive[k] = k < in_.q_passive.size() ? in_.q_passive[k] : 0.0;
+  tm.elbow_valid = in_.elbow.valid;
+  for (int k = 0; k < 3; ++k) tm.elbow[k] = in_.elbow.p[k];
   tm.cuff_force = hs_.cuff_force;
   tm.state = supervisor_.state();
   tm.last_lateness_ns = last_lateness_ns_;
@@ -258,6 +284,7 @@ void Executive::run_lockstep(double seconds) {
 void Executive::start_realtime(double seconds) {
   if (running_.load()) throw std::logic_error("executive: realtime loop already running");
   if (rt_thread_.joinable()) rt_thread_.join();
+  stop_requested_.store(false, std::memory_order_release);
   running_.store(true, std::memory_order_release);
   rt_thread_ = std::thread([this, seconds] {
     rt_warnings_ = apply_realtime(config_.realtime);
@@ -265,7 +292,7 @@ void Executive::start_realtime(double seconds) {
                 config_.realtime.spin_ns);
     const auto ticks = static_cast<std::uint64_t>(std::llround(seconds * config_.inner_rate));
     pacer.start();
-    for (std::uint64_t k = 0; k < ticks; ++k) {
+    for (std::uint64_t k = 0; k < ticks && !stop_requested_.load(std::memory_order_acquire); ++k) {
       wake_lateness_ns_ = pacer.wait_next();
       overruns_ = pacer.overruns();
       tick();

@@ -21,6 +21,14 @@ SimHardware::SimHardware(sim::Plant& plant, double period, sim::ArmDriver* subje
   power_on();
 }
 
+void SimHardware::fit_elbow_tracker(const sim::TrackerParams& params) {
+  if (!plant_.has_arm()) throw std::invalid_argument("sim hardware: an elbow tracker needs the arm in the scene");
+  tracker_ = sim::Tracker(params);
+  has_tracker_ = true;
+  elbow_ = control::ExternalPoint{};
+  tracker_.observe(plant_.output().t, plant_.output().p_elbow);
+}
+
 void SimHardware::power_on() {
   offset_ = emu_ ? plant_.output().q_enc : VecN::Zero(plant_.n_robot());
   frozen_ = false;
@@ -45,6 +53,16 @@ ReadStatus SimHardware::read(HardwareState& s) {
     s.q_passive.resize(0);
   }
   s.tau_measured = tau_applied_;
+  if (has_tracker_) {
+    const sim::TrackerReading& r = tracker_.latest();
+    const bool frozen = faults_ && faults_->active(FaultType::kTrackerFreeze, t);
+    if (!frozen) elbow_ = {r.valid, r.t_sample, r.p};
+    s.elbow = elbow_;
+    if (faults_ && faults_->active(FaultType::kTrackerOffset, t)) s.elbow.p.x() += kSlip;
+    if (faults_ && faults_->active(FaultType::kTrackerLoss, t)) s.elbow.valid = false;
+  } else {
+    s.elbow = control::ExternalPoint{};
+  }
   s.cuff_force = 0;
   for (int k = 0; k < out.n_cuffs; ++k) s.cuff_force = std::max(s.cuff_force, out.cuff[k].force.norm());
   if (faults_) {
@@ -84,6 +102,7 @@ void SimHardware::write(const VecN& tau) {
   for (int k = 0; k < substeps_; ++k) {
     const sim::Vec4 tau_arm = subject_ ? subject_->torque(plant_.output()) : sim::Vec4::Zero();
     plant_.step(tau_applied_, tau_arm);
+    if (has_tracker_) tracker_.observe(plant_.output().t, plant_.output().p_elbow);
   }
   tau_applied_ = plant_.output().tau;
 }

@@ -73,6 +73,7 @@ Plant::Plant(const PlantConfig& config) : config_(config), rng_(config.seed) {
       arm_act_[i] = id_of(m, mjOBJ_ACTUATOR, names[i]);
     }
     site_wrist_ = id_of(m, mjOBJ_SITE, "arm_wrist");
+    site_elbow_ = id_of(m, mjOBJ_SITE, "arm_elbow");
   }
 
   // Cuffs couple robot and arm sites.
@@ -272,6 +273,7 @@ StepStatus Plant::step(const VecN& tau_robot, const Vec4& tau_arm) {
   // Positions at the start of the step, for the end effector and wrist outputs.
   if (site_ee_ >= 0) out_.p_ee = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_ee_);
   if (site_wrist_ >= 0) out_.p_wrist = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_wrist_);
+  if (site_elbow_ >= 0) out_.p_elbow = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_elbow_);
   mj_step2(m, d);
   if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQPOS].number > 0 ||
       d->warning[mjWARN_BADQVEL].number > 0) {
@@ -323,6 +325,7 @@ void Plant::sense(bool reset_filters) {
   if (reset_filters) {
     if (site_ee_ >= 0) out_.p_ee = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_ee_);
     if (site_wrist_ >= 0) out_.p_wrist = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_wrist_);
+    if (site_elbow_ >= 0) out_.p_elbow = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_elbow_);
   }
 }
 

@@ -79,6 +79,8 @@ void StudySink::commit(const protocol::Job& job, const protocol::TrialOutput& t)
     r.events.push_back({e.t, safety::to_string(e.from), safety::to_string(e.to),
                         safety::to_string(e.cause), e.joint, e.value, e.limit});
   }
+  // A controller's notices: no change of safety state, "controller" in both state columns.
+  for (const auto& n : t.notices) r.events.push_back({n.t, "controller", "controller", n.what, -1, n.value, n.limit});
   if (t.gains) {
     ControllerState st;
     st.subject_id = subject_id(job);

@@ -14,7 +14,8 @@
 //       + r [K (q_d(t - d) - q(t - d)) + B (dq_d(t - d) - dq(t - d))]  (reflex, delayed by d)
 //       + n(t)                                                        (signal-dependent noise)
 // ID_arm the inverse dynamics of the subject's arm model (MuJoCo mj_inverse: inertia, Coriolis,
-// gravity, the joints' passive stiffness and damping), K and B joint stiffness and damping of
+// gravity, the joints' passive stiffness and damping) with its gravity part scaled by
+// gravity_fraction (1: a healthy subject), K and B joint stiffness and damping of
 // the order of Shadmehr and Mussa-Ivaldi (1994), n the noise of Harris and Wolpert (1998) with
 // standard deviation c |tau_0|. Parameters and sources: docs/subjects.md.
 
@@ -44,6 +45,9 @@ struct ReachingSubjectParams {
   double reflex_fraction = 0.5;                       // r, in [0, 1]
   double noise = 0.05;                                // c, in [0, 1]
   double noise_tau = 0.03;                            // [s], in (0, 1]
+  // The fraction of their own arm's weight the subject's feed-forward carries, in [0, 1]: 1 for a
+  // healthy subject, less for a weak one (the arm-support validation, docs/arm_support.md).
+  double gravity_fraction = 1.0;
   std::uint64_t seed = 1;
 };
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "armrehab/control/controller.hpp"
 #include "armrehab/safety/supervisor.hpp"
 
 namespace armrehab::protocol {
@@ -65,6 +66,7 @@ struct TrialOutput {
   std::map<std::string, double> metrics;
   std::vector<SignalData> signals;
   std::vector<safety::SafetyEvent> events;
+  std::vector<control::ControllerNotice> notices;  // stored with the events (docs/data.md)
   std::optional<GainState> gains;  // state after the trial, if the controller adapts
 };
 

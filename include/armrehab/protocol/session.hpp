@@ -17,13 +17,14 @@
 #include "armrehab/model/scene.hpp"
 #include "armrehab/rt/executive.hpp"
 #include "armrehab/rt/sim_hardware.hpp"
+#include "armrehab/sim/tracker.hpp"
 #include "armrehab/safety/supervisor.hpp"
 
 namespace armrehab::protocol {
 
 struct SessionConfig {
   model::RobotKind robot = model::RobotKind::kEmu;
-  std::string controller = "transparent";  // transparent | joint_impedance
+  std::string controller = "transparent";  // transparent | joint_impedance | arm_support (EMU)
   double duration = 2.0;                   // [s], in (0, 3600]
   bool realtime = false;
   bool fifo = false;                       // realtime: ask for SCHED_FIFO
@@ -33,6 +34,12 @@ struct SessionConfig {
   std::uint64_t seed = 1;
   bool keep_log = false;                   // keep every outer-tick TickRecord in the result
   bool with_subject = true;                // false: the robot alone, no arm in the scene
+  // arm_support: the initial support level, and the elbow sensor it reads (docs/arm_support.md).
+  double support_level = 1.0;              // in [0, 1]
+  // true: a host must post heartbeats (the dashboard does, every 100 ms); false: lockstep and
+  // studies, where the executive stands in for the host.
+  bool host_heartbeat = false;
+  sim::TrackerParams elbow_tracker{100.0, 0.0005, 0.01, 1};
 };
 // robot = none is the free arm: the subject alone, stepped at 10 kHz, no controller, supervisor
 // or executive (the "Free" condition of seed 004, section III).
@@ -51,6 +58,7 @@ struct SessionResult {
   double wall_time = 0;        // [s]
   std::vector<std::string> warnings;
   std::vector<rt::TickRecord> log;  // with keep_log
+  std::vector<control::ControllerNotice> notices;  // what the law reported, in order
 };
 
 // The inner rate of each robot, as in the papers: 10 kHz for the EMU, 1 kHz for the ABLE.
@@ -72,6 +80,8 @@ struct SessionParts {
   // tracker. sample_period in [1e-4, 1] s; it is also the lockstep slice.
   std::function<void(const sim::PlantOutput&)> on_sample;
   double sample_period = 0.01;
+  // An external sensor on the subject's elbow (fitted anyway for the arm_support controller).
+  std::optional<sim::TrackerParams> elbow_tracker;
 };
 
 // The assembled stack. Construction allocates and may throw; run() drives it.

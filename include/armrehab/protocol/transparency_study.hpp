@@ -63,6 +63,19 @@ struct ReachStart {
 };
 ReachStart reach_start(const TransparencyStudy& study, const SubjectSpec& subject);
 
+// One reach of a study's subject to target `target` (0-based) as a finished trial (index, phase,
+// metrics, the tracker's wrist signals, the cuff force; t_start = 0). The session: `robot` (none,
+// emu, able) with `controller`; for arm_support, at support_level. seed: the trial's own.
+struct ReachTrialSpec {
+  model::RobotKind robot = model::RobotKind::kNone;
+  std::string controller = "transparent";
+  double support_level = 0;
+  double gravity_fraction = 1.0;  // of the subject's feed-forward
+  int target = 0;
+};
+TrialOutput run_reach_trial(const TransparencyStudy& study, const SubjectSpec& subject,
+                            const ReachTrialSpec& spec, std::uint64_t seed);
+
 // The five metrics of the paper (peak speed, time of peak speed, smoothness as SAL, curvature,
 // accuracy) plus SPARC, in the order of the figures.
 const std::vector<std::string>& transparency_metrics();

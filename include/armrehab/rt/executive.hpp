@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "armrehab/control/controller.hpp"
+#include "armrehab/control/controller_set.hpp"
 #include "armrehab/control/torque_limiter.hpp"
 #include "armrehab/model/robot_model.hpp"
 #include "armrehab/rt/fault_injector.hpp"
@@ -45,11 +46,19 @@ struct ExecutiveConfig {
 };
 
 enum class HostCommandType : std::uint8_t {
-  kEnable, kDisable, kEstop, kReset, kHeartbeat, kStartTrial, kStopTrial
+  kEnable, kDisable, kEstop, kReset, kHeartbeat, kStartTrial, kStopTrial,
+  // The controller's parameter `index` := value, clamped to the parameter's [min, max]; refused if
+  // the index is out of range or the value not finite.
+  kSetParameter,
+  // Switch a control::ControllerSet to member `index`, the planner re-armed about the measured
+  // posture; refused while a trial runs, for an index out of range, or if the controller is not
+  // a set.
+  kSelectController,
 };
 struct HostCommand {
   HostCommandType type = HostCommandType::kHeartbeat;
-  double value = 0;  // kStartTrial: the trial's duration [s] (> 0)
+  double value = 0;  // kStartTrial: the trial's duration [s] (> 0); kSetParameter: the value
+  int index = 0;     // kSetParameter: the parameter; kSelectController: the set's member
 };
 
 // The trial state machine of the outer tick. Idle -> (start, enabled) -> Running -> (duration
@@ -82,6 +91,9 @@ struct Telemetry {
   std::array<double, kMaxDof> q{}, dq{}, tau{}, q_r{}, kp{}, kd{};
   int n = 0;
   std::array<double, 3> p_ee{};  // [m], world
+  std::array<double, 3> q_passive{};  // EMU passive wrist [rad] (zeros for the ABLE)
+  bool elbow_valid = false;      // the external elbow sensor's latest sample, if fitted
+  std::array<double, 3> elbow{};  // [m], world
   double cuff_force = 0;         // [N]
   safety::SafetyState state = safety::SafetyState::kDisabled;
   std::int64_t last_lateness_ns = 0;  // the last inner tick's lateness, as in the histogram
@@ -114,11 +126,15 @@ class Executive {
   void start_realtime(double seconds);
   std::vector<std::string> join_realtime();
   bool running() const { return running_.load(std::memory_order_acquire); }
+  // Host side, any thread: the realtime loop ends before its next tick (join_realtime() then
+  // returns). start_realtime() clears the request.
+  void request_stop() { stop_requested_.store(true, std::memory_order_release); }
 
   // Host side, any one thread each.
   bool post(const HostCommand& command) { return commands_.try_push(command); }
   bool pop_event(safety::SafetyEvent& event) { return events_.try_pop(event); }
   bool pop_record(TickRecord& record) { return records_.try_pop(record); }
+  bool pop_notice(control::ControllerNotice& notice) { return notices_.try_pop(notice); }
   std::uint64_t records_dropped() const { return records_.dropped(); }
   Telemetry telemetry() const { return telemetry_.load(); }
 
@@ -145,6 +161,7 @@ class Executive {
   HardwareInterface& hw_;
   const model::RobotModel& robot_;
   control::Controller& controller_;
+  control::ControllerSet* set_ = nullptr;  // controller_ if it is a set, for kSelectController
   safety::Supervisor& supervisor_;
   Planner& planner_;
   FaultInjector* faults_;
@@ -175,8 +192,10 @@ class Executive {
   SpscQueue<HostCommand, 256> commands_;
   SpscQueue<safety::SafetyEvent, 1024> events_;
   SpscQueue<TickRecord, 4096> records_;
+  SpscQueue<control::ControllerNotice, 256> notices_;
   std::thread rt_thread_;
   std::atomic<bool> running_{false};
+  std::atomic<bool> stop_requested_{false};
   std::vector<std::string> rt_warnings_;
   Seqlock<Telemetry> telemetry_;
   Telemetry published_;  // the last snapshot, also the source of the tick record

@@ -20,8 +20,12 @@ enum class FaultType {
   kOuterOverrun,   // the outer tick stalls for kStall seconds
   kNanCommand,     // the controller outputs NaN
   kRunaway,        // the controller commands maximum torque
+  kTrackerLoss,    // the external elbow sensor reports no sample from then on
+  kTrackerFreeze,  // the external elbow sensor delivers no new sample from then on (stale)
+  kTrackerOffset,  // the elbow sensor slips on the arm: kSlip m added along x from then on
 };
-inline constexpr int kFaultTypes = 10;
+inline constexpr int kFaultTypes = 13;
+inline constexpr double kSlip = 0.10;   // [m]
 inline constexpr double kJump = 0.5;    // [rad]
 inline constexpr double kSpike = 40.0;  // [rad/s]
 inline constexpr double kStall = 0.2;   // [s]

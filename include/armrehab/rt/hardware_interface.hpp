@@ -10,6 +10,7 @@
 
 #include <cstdint>
 
+#include "armrehab/control/controller.hpp"
 #include "armrehab/model/types.hpp"
 
 namespace armrehab::rt {
@@ -23,6 +24,7 @@ struct HardwareState {
   VecN q_passive;            // measured passive joints (EMU wrist) [rad] (3, or 0)
   VecN tau_measured;         // torque the drives report applying [N m] (n)
   double cuff_force = 0;     // largest cuff interaction force magnitude [N]
+  control::ExternalPoint elbow;  // the subject's elbow from an external sensor, if fitted
 };
 
 enum class ReadStatus { kOk, kTimeout };

@@ -11,6 +11,7 @@
 #include "armrehab/rt/hardware_interface.hpp"
 #include "armrehab/sim/arm_driver.hpp"
 #include "armrehab/sim/plant.hpp"
+#include "armrehab/sim/tracker.hpp"
 
 namespace armrehab::rt {
 
@@ -27,6 +28,10 @@ class SimHardware final : public HardwareInterface {
 
   // Encoders read zero here (the incremental counters start); call after Plant::reset*.
   void power_on();
+  // Fits an external sensor on the subject's elbow (allocates; before the loop starts). It
+  // samples the plant's elbow at every plant step; read() then reports its latest sample,
+  // subject to the tracker_loss, tracker_freeze and tracker_offset faults.
+  void fit_elbow_tracker(const sim::TrackerParams& params);
   sim::Plant& plant() { return plant_; }
   int substeps() const { return substeps_; }
 
@@ -43,6 +48,9 @@ class SimHardware final : public HardwareInterface {
   double jump_ = 0;    // accumulated encoder jump [rad]
   int jump_joint_ = 0;
   VecN tau_applied_;
+  bool has_tracker_ = false;
+  sim::Tracker tracker_;
+  control::ExternalPoint elbow_;  // the last reading passed on (held when frozen)
 };
 
 }  // namespace armrehab::rt

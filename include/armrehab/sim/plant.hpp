@@ -65,6 +65,7 @@ struct PlantOutput {
   // wrenches applied during it.
   Vec3 p_ee = Vec3::Zero();    // robot end effector (ABLE rod tip, EMU wrist centre), world [m]
   Vec3 p_wrist = Vec3::Zero(); // subject's wrist centre, world [m]
+  Vec3 p_elbow = Vec3::Zero(); // subject's elbow centre, world [m]
 };
 
 enum class StepStatus { kOk, kNonFiniteInput, kSimulationWarning };
@@ -124,7 +125,7 @@ class Plant {
   std::array<int, 4> arm_qadr_{};
   std::array<int, kMaxDof> robot_act_{};
   std::array<int, 4> arm_act_{};
-  int site_ee_ = -1, site_wrist_ = -1, body_emu_mount_ = -1;
+  int site_ee_ = -1, site_wrist_ = -1, site_elbow_ = -1, body_emu_mount_ = -1;
   std::vector<Cuff> cuffs_;
   using RowJac = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>;
   using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
