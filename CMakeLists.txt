@@ -19,6 +19,7 @@ find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
@@ -75,10 +76,14 @@ armrehab_layer(store)
 target_link_libraries(armrehab_store PUBLIC armrehab_protocol SQLite::SQLite3 PRIVATE nlohmann_json::nlohmann_json)
 armrehab_layer(report)
 target_link_libraries(armrehab_report PUBLIC armrehab_store PRIVATE nlohmann_json::nlohmann_json)
+armrehab_layer(server)
+target_link_libraries(armrehab_server PUBLIC armrehab_report PRIVATE Boost::headers nlohmann_json::nlohmann_json)
+target_compile_definitions(armrehab_server PRIVATE ARMREHAB_WEB_DIR="${CMAKE_SOURCE_DIR}/web")
 
 file(GLOB ARMREHAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/armrehab/*.cpp)
 add_executable(armrehab ${ARMREHAB_APP_SOURCES})
 target_link_libraries(armrehab PRIVATE armrehab_report armrehab_alloc_probe CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(armrehab PRIVATE armrehab_server Boost::headers)
 set_target_properties(armrehab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_definitions(armrehab PRIVATE ARMREHAB_VERSION="${PROJECT_VERSION}")
 
@@ -100,6 +105,24 @@ foreach(area model sim control safety rt human protocol analysis store report se
     gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+# The server's tests talk to it with a Beast WebSocket client.
+if(TARGET server_tests)
+  target_link_libraries(server_tests PRIVATE armrehab_server Boost::headers nlohmann_json::nlohmann_json)
+endif()
+
+# The libFuzzer target of the protocol parser (clang only): -DARMREHAB_FUZZ=ON, then
+# build/fuzz/protocol_fuzz. tests/e2e/fuzz_test.sh builds and runs the same source with clang++.
+option(ARMREHAB_FUZZ "Build the libFuzzer target fuzz/protocol_fuzz.cpp (needs clang)" OFF)
+if(ARMREHAB_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_executable(protocol_fuzz fuzz/protocol_fuzz.cpp src/server/protocol.cpp)
+  target_include_directories(protocol_fuzz PRIVATE ${CMAKE_SOURCE_DIR}/include)
+  target_link_libraries(protocol_fuzz PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_options(protocol_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+  target_link_options(protocol_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  set_target_properties(protocol_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+elseif(ARMREHAB_FUZZ)
+  message(WARNING "ARMREHAB_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++); the fuzz target is not built")
+endif()
 
 # The process that the store's crash-safety test kills at random moments.
 add_executable(store_crash_writer tests/store/crash_writer.cpp)

@@ -9,9 +9,15 @@ packages=(
   libeigen3-dev libsqlite3-dev sqlite3 libyaml-cpp-dev nlohmann-json3-dev
   libcli11-dev libfftw3-dev libboost-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev
   gnuplot-nox
   python3
+  chromium
 )
+# Node.js and npm for the web app (web/package.json) and its browser test. A node already on the
+# PATH (from NodeSource, say) is kept; on a fresh Debian they come from apt.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -28,3 +34,14 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 echo "install-deps: all packages present"
+
+# The web app's npm packages (uPlot, three.js, playwright-core), exactly as web/package-lock.json
+# pins them, when web/node_modules is missing or older than the lock file.
+root=$(cd "$(dirname "$0")/.." && pwd)
+lock="$root/web/package-lock.json"
+stamp="$root/web/node_modules/.package-lock.json"
+if [ -f "$lock" ] && { [ ! -f "$stamp" ] || [ "$lock" -nt "$stamp" ]; }; then
+  npm ci --prefix "$root/web" --no-audit --no-fund
+  touch "$stamp"
+  echo "install-deps: web/node_modules installed"
+fi

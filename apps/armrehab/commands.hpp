@@ -15,6 +15,7 @@ void register_study_run_commands(CLI::App& app);
 void register_study_commands(CLI::App& app);
 void register_stats_commands(CLI::App& app);
 void register_metrics_commands(CLI::App& app);
+void register_serve_commands(CLI::App& app);  // serve, and bench serve (after register_bench_commands)
 void register_arm_support_commands(CLI::App& app);
 
 // "a,b,c" -> numbers; throws std::invalid_argument naming the option on a non-number.

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   armrehab::app::register_study_commands(app);
   armrehab::app::register_stats_commands(app);
   armrehab::app::register_metrics_commands(app);
+  armrehab::app::register_serve_commands(app);
   armrehab::app::register_arm_support_commands(app);
   try {
     app.parse(argc, argv);
