@@ -102,7 +102,7 @@ foreach(area model sim control safety rt human protocol analysis store report se
   if(test_sources)
     add_executable(${area}_tests ${test_sources})
     target_link_libraries(${area}_tests PRIVATE armrehab_report armrehab_testing GTest::gtest_main GTest::gmock)
-    gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
 # The server's tests talk to it with a Beast WebSocket client.
