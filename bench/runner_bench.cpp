@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "armrehab/protocol/interaction_study.hpp"
+#include "armrehab/protocol/transparency_study.hpp"
 
 namespace {
 
@@ -27,19 +28,31 @@ InteractionStudy study() {
   return load_interaction_study(path);
 }
 
-void BM_RunnerAbleArm(benchmark::State& state) {
-  const InteractionStudy s = study();
+// The same jobs on state.range(0) workers, into a sink that keeps nothing.
+void run_scaled(benchmark::State& state, const std::vector<Job>& jobs, const JobFunction& fn, int trials) {
   RunnerOptions o;
   o.workers = static_cast<int>(state.range(0));
   o.progress = false;
   for (auto _ : state) {
     NullSink sink;
-    const RunReport r = run_jobs(interaction_jobs(s), interaction_job(s), sink, o);
+    const RunReport r = run_jobs(jobs, fn, sink, o);
     benchmark::DoNotOptimize(r.trials_done);
   }
-  state.counters["trials"] = 16;
+  state.counters["trials"] = trials;
+}
+
+void BM_RunnerAbleArm(benchmark::State& state) {
+  const InteractionStudy s = study();
+  run_scaled(state, interaction_jobs(s), interaction_job(s), 16);
 }
 BENCHMARK(BM_RunnerAbleArm)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
+
+// The transparency study at one subject and one repetition: free, EMU and ABLE trials mixed.
+void BM_RunnerTransparency(benchmark::State& state) {
+  const TransparencyStudy s = load_transparency_study("", 1, 1);
+  run_scaled(state, transparency_jobs(s), transparency_job(s), 18);
+}
+BENCHMARK(BM_RunnerTransparency)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
 
 }  // namespace
 

@@ -1,7 +1,7 @@
 // The transparency study's cost: one subject, one repetition of the six targets, per condition
-// (seconds per 2 s trial: free arm, EMU at 10 kHz, ABLE at 1 kHz) and the whole small study with 1
-// and 2 workers. The full study is 5 subjects x 60 trials x 3 conditions: multiply the per-trial
-// figures by 300 each, divided by the workers' speed-up.
+// (seconds per 2 s trial: free arm, EMU at 10 kHz, ABLE at 1 kHz). The full study is 5 subjects x
+// 60 trials x 3 conditions: multiply the per-trial figures by 300 each, divided by the workers'
+// speed-up (bench/runner_bench.cpp, BM_RunnerTransparency).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -40,20 +40,6 @@ void BM_TransparencyCondition(benchmark::State& state) {
                                                                   benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TransparencyCondition)->DenseRange(0, 2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
-
-void BM_TransparencySmallStudy(benchmark::State& state) {
-  const TransparencyStudy s = load_transparency_study("", 1, 1);
-  RunnerOptions o;
-  o.workers = static_cast<int>(state.range(0));
-  o.progress = false;
-  for (auto _ : state) {
-    NullSink sink;
-    const RunReport r = run_jobs(transparency_jobs(s), transparency_job(s), sink, o);
-    benchmark::DoNotOptimize(r.trials_done);
-  }
-  state.counters["trials"] = 18;
-}
-BENCHMARK(BM_TransparencySmallStudy)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
 
 }  // namespace
 
