@@ -137,6 +137,8 @@ foreach(script ${ARMREHAB_E2E_SCRIPTS})
   string(REGEX REPLACE "_test$" "" stem ${stem})
   add_test(NAME ${stem}_e2e COMMAND ${CMAKE_COMMAND} -E env ARMREHAB=$<TARGET_FILE:armrehab>
            ARMREHAB_SOURCE_DIR=${CMAKE_SOURCE_DIR} bash ${script})
+  # A script that cannot run here (no browser, no clang) says "skipped:" and CTest reports a skip.
+  set_tests_properties(${stem}_e2e PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
 endforeach()
 
 # One benchmark program per bench/<area>_bench.cpp.

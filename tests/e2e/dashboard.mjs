@@ -247,12 +247,20 @@ try {
     });
   }
 
-  await check("the 3D panel shows the scene or says why not", async () => {
-    await page.waitForFunction(() => ["live", "waiting", "unavailable"].includes(window.armrehab.scene), null, { timeout: REPLY_MS });
-    const state = await page.evaluate(() => window.armrehab.scene);
-    const message = await page.textContent("#scene-message");
-    if (state !== "live") assert(message.trim().length > 0, `state ${state} without a message`);
-    console.log(`note: 3D view ${state}${state === "live" ? "" : ": " + message.trim()}`);
+  // A server with GET /api/scene must make the view live (its frames carry poses); one without
+  // it must say so in the panel.
+  await check("the 3D panel shows the scene, or says why not", async () => {
+    const r = await fetch(`${origin}/api/scene`, { headers: { Authorization: `Bearer ${token}` } });
+    if (r.status === 200) {
+      await page.waitForFunction(() => window.armrehab.scene === "live", null, { timeout: REPLY_MS });
+      assert(await page.isVisible("#scene canvas"), "no canvas");
+      assert(!(await page.isVisible("#scene-message")), "a message over the live view");
+    } else {
+      await page.waitForFunction(() => window.armrehab.scene === "unavailable", null, { timeout: REPLY_MS });
+      const message = (await page.textContent("#scene-message")).trim();
+      assert(message.includes("unavailable"), `message: ${message}`);
+      console.log(`note: /api/scene answered ${r.status}; the panel says: ${message}`);
+    }
   });
 
   await check("no page errors and no unexpected console errors (token page)", async () => {

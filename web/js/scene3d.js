@@ -155,7 +155,8 @@ export class SceneView {
       this.meshes.push(mesh);
     }
 
-    // Markers: the shoulder (a yellow sphere) and the robot origin (axes x red, y green, z blue).
+    // Markers: the shoulder (a yellow sphere) and the robot origin (a smaller black one, drawn over
+    // it where they coincide, as on the ABLE, with axes x red, y green, z blue).
     if (Array.isArray(scene.shoulder)) {
       const m = new THREE.Mesh(
         new THREE.SphereGeometry(0.025, 16, 12),
@@ -172,7 +173,7 @@ export class SceneView {
       axes.renderOrder = 10;
       this.world.add(axes);
       const dot = new THREE.Mesh(
-        new THREE.SphereGeometry(0.018, 12, 10),
+        new THREE.SphereGeometry(0.012, 12, 10),
         new THREE.MeshBasicMaterial({ color: 0x222222, depthTest: false }),
       );
       dot.renderOrder = 10;
