@@ -9,19 +9,15 @@
 #include "armrehab/protocol/config.hpp"
 #include "armrehab/protocol/path_planner.hpp"
 #include "armrehab/protocol/session.hpp"
+#include "study_util.hpp"
 
 namespace armrehab::protocol {
 namespace {
 
+using detail::vec3;
+using detail::fmt;
+
 const std::vector<std::string> kStrategies = {"EEB", "JBJ", "SJB", "SJB_PJ", "BLEND"};
-
-Vec3 vec3(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
-
-std::string fmt(const char* f, double v) {
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), f, v);
-  return buf;
-}
 
 // Decimates a logged channel from the 1 kHz outer rate to 100 Hz.
 template <typename Get>

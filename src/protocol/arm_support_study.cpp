@@ -12,16 +12,14 @@
 #include "armrehab/model/emu_kinematics.hpp"
 #include "armrehab/protocol/config.hpp"
 #include "armrehab/protocol/session.hpp"
+#include "study_util.hpp"
 #include "armrehab/rt/planner.hpp"
 
 namespace armrehab::protocol {
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), f, v);
-  return buf;
-}
+using detail::fmt;
+using detail::wrist_chain;
 
 // Postures whose shoulder torque has more than this fraction along SW are out of the method's
 // reach (10 %: the force can give at least 99.5 % of |tau_sg|).
@@ -49,14 +47,6 @@ class TorqueRecorder final : public sim::ArmDriver {
   sim::Vec4 sum_ = sim::Vec4::Zero();
   long n_ = 0;
 };
-
-model::ChainGeometry wrist_chain(const SubjectSpec& subject) {
-  const model::Anthropometrics a = model::anthropometrics(subject.body_mass, subject.height);
-  model::ChainGeometry g;
-  g.l_ua = a.upper_arm.length;
-  g.t_f = Vec3(0, 0, -a.forearm.length);
-  return g;
-}
 
 }  // namespace
 

@@ -6,9 +6,12 @@
 #include <stdexcept>
 
 #include "armrehab/protocol/session.hpp"
+#include "study_util.hpp"
 
 namespace armrehab::protocol {
 namespace {
+
+using detail::fmt;
 
 const std::vector<std::string> kConditions = {"emu_transparent", "emu_joint_impedance",
                                               "able_transparent", "able_joint_impedance"};
@@ -16,12 +19,6 @@ const std::vector<std::string> kConditions = {"emu_transparent", "emu_joint_impe
 std::string robot_of(const std::string& condition) { return condition.substr(0, condition.find('_')); }
 std::string controller_of(const std::string& condition) {
   return condition.substr(condition.find('_') + 1);
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), f, v);
-  return buf;
 }
 
 }  // namespace

@@ -11,33 +11,22 @@
 #include "armrehab/model/chain_ik.hpp"
 #include "armrehab/protocol/config.hpp"
 #include "armrehab/protocol/session.hpp"
+#include "study_util.hpp"
 #include "armrehab/rt/planner.hpp"
 
 namespace armrehab::protocol {
 namespace {
 
+using detail::vec3;
+using detail::fmt;
+using detail::wrist_chain;
+
 const std::vector<std::string> kConditions = {"free", "emu", "exoskeleton"};
-
-Vec3 vec3(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
-
-std::string fmt(const char* f, double v) {
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), f, v);
-  return buf;
-}
 
 model::RobotKind robot_of(const std::string& condition) {
   if (condition == "emu") return model::RobotKind::kEmu;
   if (condition == "exoskeleton") return model::RobotKind::kAble;
   return model::RobotKind::kNone;
-}
-
-model::ChainGeometry wrist_chain(const SubjectSpec& subject) {
-  const model::Anthropometrics a = model::anthropometrics(subject.body_mass, subject.height);
-  model::ChainGeometry g;
-  g.l_ua = a.upper_arm.length;
-  g.t_f = Vec3(0, 0, -a.forearm.length);
-  return g;
 }
 
 // The movement's metrics from the tracker's samples (t0 = 0 at the go).
