@@ -259,6 +259,8 @@ void study_aan(const StudyOptions& o, bool extensions, bool sensitivity, const s
       out["cohort_table"].push_back({{"cohort", cohort}, {"strategy", row.strategy}, {"kp_mean", number_or_null(row.kp_mean)},
                                      {"joint_error", number_or_null(row.joint_error)},
                                      {"ee_error", number_or_null(row.ee_error)},
+                                     {"cuff_force_rms", number_or_null(row.cuff_force_rms)},
+                                     {"cuff_force_peak", number_or_null(row.cuff_force_peak)},
                                      {"trials_to_15_percent", row.trials_to_15 > 0 ? nlohmann::json(row.trials_to_15) : nlohmann::json("never")}});
     }
     for (auto& c : protocol::aan_patient_claims(table)) claims.push_back(std::move(c));

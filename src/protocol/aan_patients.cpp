@@ -25,8 +25,8 @@ std::vector<AanCohortRow> aan_cohort_table(const AanStudy& s, const TrialMetrics
     if (strategy == kFixedPd) continue;  // the slacking comparator is not an AAN strategy
     AanCohortRow row;
     row.strategy = strategy;
-    double kp = 0, je = 0, ee = 0;
-    long n = 0, nk = 0;
+    double kp = 0, je = 0, ee = 0, cuff_rms = 0, cuff_peak = 0;
+    long n = 0, nk = 0, n_cuff = 0;
     double kp_first = NAN;
     for (int k = 1; k < static_cast<int>(per_trial.size()); ++k) {
       double kp_k = 0;
@@ -38,6 +38,13 @@ std::vector<AanCohortRow> aan_cohort_table(const AanStudy& s, const TrialMetrics
           je += t.at("joint_error");
           ee += t.at("ee_error");
           ++n;
+          const auto rms = t.find("rms_cuff_force");
+          const auto peak = t.find("peak_cuff_force");
+          if (rms != t.end() && peak != t.end()) {
+            cuff_rms += rms->second;
+            cuff_peak += peak->second;
+            ++n_cuff;
+          }
         }
       }
       if (n_k == 0) continue;
@@ -55,6 +62,9 @@ std::vector<AanCohortRow> aan_cohort_table(const AanStudy& s, const TrialMetrics
     row.kp_mean = nk ? kp / static_cast<double>(nk) : NAN;
     row.joint_error = n ? je / static_cast<double>(n) : NAN;
     row.ee_error = n ? ee / static_cast<double>(n) : NAN;
+    // Every trial or none: a mean over part of them would not be the table's window.
+    row.cuff_force_rms = n_cuff == n && n ? cuff_rms / static_cast<double>(n) : NAN;
+    row.cuff_force_peak = n_cuff == n && n ? cuff_peak / static_cast<double>(n) : NAN;
     out.push_back(row);
   }
   return out;

@@ -413,6 +413,7 @@ JobFunction aan_job(const AanStudy& study) {
       for (const auto& ev : r.events) trips += ev.cause != safety::Cause::kEnableRequest;
       out.metrics["safety_trips"] = static_cast<double>(trips);
       out.metrics["peak_cuff_force"] = r.peak_cuff_force;
+      out.metrics["rms_cuff_force"] = rms_cuff_force(r);
       if (k == 1 && calibrated) {
         out.metrics["z_transparent_ee"] = cal.z_transparent_ee;
         out.metrics["z_rigid_ee"] = cal.z_rigid_ee;
@@ -465,6 +466,7 @@ std::map<std::string, std::string> aan_metric_units() {
   u["contribution"] = "1 (RMS of the subject's feed-forward over RMS of its arm's gravity torque)";
   u["safety_trips"] = "count";
   u["peak_cuff_force"] = "N";
+  u["rms_cuff_force"] = "N";
   return u;
 }
 

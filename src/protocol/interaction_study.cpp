@@ -68,9 +68,6 @@ JobFunction interaction_job(const InteractionStudy& study) {
       out.t_start = (k - 1) * study.trial_duration;
       out.t_end = out.t_start + r.sim_time;
       // Metrics: interaction forces, torque use, motion, safety.
-      double rms = 0;
-      for (const auto& rec : r.log) rms += rec.cuff_force * rec.cuff_force;
-      rms = r.log.empty() ? 0 : std::sqrt(rms / r.log.size());
       double torque_use = 0;
       for (int i = 0; i < r.peak_torque.size(); ++i) {
         torque_use = std::max(torque_use, r.peak_torque[i] / r.torque_limit[i]);
@@ -78,7 +75,7 @@ JobFunction interaction_job(const InteractionStudy& study) {
       long trips = 0;
       for (const auto& e : r.events) trips += e.cause != safety::Cause::kEnableRequest;
       out.metrics["peak_cuff_force"] = r.peak_cuff_force;
-      out.metrics["rms_cuff_force"] = rms;
+      out.metrics["rms_cuff_force"] = rms_cuff_force(r);
       out.metrics["peak_torque_fraction"] = torque_use;
       out.metrics["wrist_travel"] = r.wrist_travel;
       out.metrics["safety_trips"] = static_cast<double>(trips);

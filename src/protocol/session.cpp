@@ -209,6 +209,12 @@ Session::Session(const SessionConfig& c, const SessionParts& parts)
                                                *planner_, &faults_);
 }
 
+double rms_cuff_force(const SessionResult& r) {
+  double sum = 0;
+  for (const auto& rec : r.log) sum += rec.cuff_force * rec.cuff_force;
+  return r.log.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(r.log.size()));
+}
+
 void Session::drain(SessionResult& r) {
   safety::SafetyEvent e;
   while (executive_->pop_event(e)) r.events.push_back(e);

@@ -226,9 +226,7 @@ TrialOutput run_reach_trial(const TransparencyStudy& study, const SubjectSpec& s
       out.aborted = true;
     }
   }
-  double rms = 0;
-  for (const auto& rec : r.log) rms += rec.cuff_force * rec.cuff_force;
-  out.metrics["rms_cuff_force"] = r.log.empty() ? 0.0 : std::sqrt(rms / r.log.size());
+  out.metrics["rms_cuff_force"] = rms_cuff_force(r);
   out.metrics["peak_cuff_force"] = r.peak_cuff_force;
   out.metrics["target"] = spec.target;
   const char* axis[3] = {"wrist_x", "wrist_y", "wrist_z"};

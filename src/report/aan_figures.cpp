@@ -394,6 +394,25 @@ void add_aan_figures(const store::StudyStore& st, ReportPage& page) {
     }
   }
 
+  // The cuff forces while the gains adapt (the cohort table's window, issue 13): trials 1 to the
+  // end of the first active phase. Stores written before the RMS was recorded have none.
+  for (const char* metric : {"rms_cuff_force", "peak_cuff_force"}) {
+    const auto by = detail::metric_by_trial(st, metric);
+    for (const std::string& s : strategies) {
+      if (!by.count(s)) continue;
+      double sum = 0;
+      int n = 0;
+      for (const auto& [k, m] : by.at(s)) {
+        if (k <= end_active && std::isfinite(m.mean)) {
+          sum += m.mean;
+          ++n;
+        }
+      }
+      page.headlines.push_back({std::string(metric) + " in trials 1-" + std::to_string(end_active) + ", " + s,
+                                n ? sum / n : NAN, "N", ""});
+    }
+  }
+
   // The subject's contribution at the last trial (claim aan.8).
   {
     const auto by = detail::metric_by_trial(st, "contribution");

@@ -95,6 +95,8 @@ rows = {r["strategy"]: r for r in j["cohort_table"]}
 assert set(rows) == {"EEB", "JBJ", "SJB"}, rows
 for r in rows.values():
     assert r["cohort"] == "severe" and r["kp_mean"] > 0 and r["joint_error"] > 0, r
+    # The cuff forces: a peak is at least the RMS of the same trials.
+    assert 0 < r["cuff_force_rms"] <= r["cuff_force_peak"], r
 assert "aan_patient.1" in {c["id"] for c in j["claims"]}
 '
 run study aan --config "$tmp/aan.yaml" --cohort awful --db "$tmp/bad.db"

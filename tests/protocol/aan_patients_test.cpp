@@ -9,8 +9,9 @@
 namespace armrehab::protocol {
 namespace {
 
-std::map<std::string, double> trial(double kp, double je, double ee) {
-  std::map<std::string, double> m{{"joint_error", je}, {"ee_error", ee}};
+std::map<std::string, double> trial(double kp, double je, double ee, double cuff = 1) {
+  std::map<std::string, double> m{{"joint_error", je}, {"ee_error", ee}, {"rms_cuff_force", cuff},
+                                  {"peak_cuff_force", 3 * cuff}};
   for (int i = 1; i <= 4; ++i) m["kp" + std::to_string(i)] = kp;
   return m;
 }
@@ -39,7 +40,7 @@ TEST(AanPatients, TableAveragesTheActiveTrialsAndFindsTheFirstFall) {
     m[st].resize(7);
     for (int k = 1; k <= 6; ++k) {
       const double f = std::string(st) == "JBJ" ? 2.0 : 1.0;
-      m[st][k] = {trial(f * kp[k], 1.0 / f * k, 0.1 * k), trial(f * kp[k], 1.0 / f * k, 0.1 * k)};
+      m[st][k] = {trial(f * kp[k], 1.0 / f * k, 0.1 * k, k), trial(f * kp[k], 1.0 / f * k, 0.1 * k, k)};
     }
   }
   const auto table = aan_cohort_table(s, m);
@@ -49,6 +50,8 @@ TEST(AanPatients, TableAveragesTheActiveTrialsAndFindsTheFirstFall) {
   EXPECT_NEAR(eeb.kp_mean, (100 + 50 + 10) / 3.0, 1e-12);  // trials 1-3
   EXPECT_NEAR(eeb.joint_error, 2.0, 1e-12);               // mean of 1, 2, 3
   EXPECT_NEAR(eeb.ee_error, 0.2, 1e-12);
+  EXPECT_NEAR(eeb.cuff_force_rms, 2.0, 1e-12);   // the same window: mean of 1, 2, 3
+  EXPECT_NEAR(eeb.cuff_force_peak, 6.0, 1e-12);
   EXPECT_EQ(eeb.trials_to_15, 3);                          // 10 < 15 % of 100
   const auto claims = aan_patient_claims(table);
   ASSERT_EQ(claims.size(), 1u);
@@ -56,6 +59,10 @@ TEST(AanPatients, TableAveragesTheActiveTrialsAndFindsTheFirstFall) {
   // Never below 15 % before the protocol zeroes the gains: -1.
   for (int k = 1; k <= 6; ++k) m["EEB"][k] = {trial(k == 6 ? 0.0 : 100.0, 1, 1)};
   EXPECT_EQ(aan_cohort_table(s, m)[0].trials_to_15, -1);
+  // A store written before the RMS was recorded: no cuff columns rather than a partial mean.
+  m["EEB"][2][0].erase("rms_cuff_force");
+  EXPECT_TRUE(std::isnan(aan_cohort_table(s, m)[0].cuff_force_rms));
+  EXPECT_TRUE(std::isnan(aan_cohort_table(s, m)[0].cuff_force_peak));
 }
 
 }  // namespace

@@ -20,6 +20,10 @@ struct AanCohortRow {
   double kp_mean = 0;        // mean Kp over the active trials, subjects and joints [N m/rad]
   double joint_error = 0;    // mean over the active trials and subjects [rad, summed per trial]
   double ee_error = 0;       // [m, summed per trial]
+  // The cuff forces over the same trials and subjects [N]: the mean of each trial's RMS and of
+  // each trial's peak. NaN where the trials do not record them (stores written before).
+  double cuff_force_rms = 0;
+  double cuff_force_peak = 0;
   int trials_to_15 = -1;     // first trial (up to zero_gains_after) whose mean Kp is below 15 %
                              // of trial 1's; -1: never
 };

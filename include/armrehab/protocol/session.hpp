@@ -75,6 +75,10 @@ struct SessionResult {
   std::vector<std::string> hardware_log;  // the hardware lifecycle's messages, in order
 };
 
+// The RMS of the cuff force over a session's tick records [N] (0 without records). It needs
+// SessionConfig::keep_log: peak_cuff_force is kept without the log, the RMS is not.
+double rms_cuff_force(const SessionResult& r);
+
 // The inner rate of each robot, as in the papers: 10 kHz for the EMU, 1 kHz for the ABLE.
 double inner_rate(model::RobotKind robot);
 // The inner rate a session runs at: the robot's own with SimHardware, the SYNC rate of the drive
