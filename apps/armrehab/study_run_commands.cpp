@@ -243,9 +243,7 @@ void study_aan(const StudyOptions& o, bool extensions, bool sensitivity, const s
                            {"subjects", c.subjects}};
   }
   // Exoskeleton-to-subject shoulder misalignment over the task's postures.
-  const protocol::Misalignment mis = protocol::aan_misalignment(study);
-  out["misalignment"] = {{"shoulder", model::to_string(study.shoulder)}, {"mean_mm", 1000 * mis.mean},
-                         {"max_mm", 1000 * mis.max}, {"postures", mis.postures}};
+  add_misalignment(model::to_string(study.shoulder), protocol::aan_misalignment(study), r, out);
   if (sensitivity) {
     const int n = study.sensitivity.subjects;
     add_sensitivity(study.sensitivity, study.name, study.config_yaml, r, [&](const std::string& path) {

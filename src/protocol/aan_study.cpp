@@ -247,11 +247,10 @@ std::vector<ClaimCheck> aan_claims_in_memory(const AanStudy& s, int workers) {
   return aan_claims(s, m);
 }
 
-Misalignment aan_misalignment(const AanStudy& s) {
+ShoulderMisalignment aan_misalignment(const AanStudy& s) {
   const model::ShoulderRhythm rhythm = model::make_shoulder_rhythm(s.rhythm);
   const bool girdle = s.shoulder == model::ShoulderModel::kRhythm;
-  Misalignment out;
-  double sum = 0;
+  ShoulderMisalignment out;
   for (const SubjectSpec& subject : s.subjects) {
     for (const double phi : {s.task.swivel, s.task.swivel + s.task.new_swivel}) {
       const control::JointPath path(aan_corners(s, subject, phi), s.task.segment_time);
@@ -259,14 +258,11 @@ Misalignment aan_misalignment(const AanStudy& s) {
       for (double t = 0; t < 4 * s.task.segment_time; t += 0.01) {
         path.sample(t, q, dq);
         const Vec3 gh = girdle ? model::gh_offset(rhythm, Eigen::Vector4d(q.head<4>())) : Vec3::Zero();
-        const double d = (s.misalignment - gh).norm();
-        sum += d;
-        out.max = std::max(out.max, d);
-        ++out.postures;
+        out.add((s.misalignment - gh).norm());
       }
     }
   }
-  out.mean = out.postures ? sum / out.postures : 0.0;
+  out.finish();
   return out;
 }
 

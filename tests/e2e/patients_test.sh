@@ -99,6 +99,13 @@ for r in rows.values():
     assert 0 < r["cuff_force_rms"] <= r["cuff_force_peak"], r
 assert "aan_patient.1" in {c["id"] for c in j["claims"]}
 '
+# The misalignment goes into the store as the other studies do, for the report.
+if /usr/bin/python3 -c '
+import json, sqlite3, sys
+v = sqlite3.connect(sys.argv[1]).execute("select value from meta where key = ?", ("misalignment",)).fetchone()
+m = json.loads(v[0])
+assert m["shoulder"] == "rhythm" and 0 < m["mean_mm"] <= m["max_mm"] and m["postures"] > 0, m
+' "$tmp/aan.db"; then pass "the AAN store holds the misalignment"; else fail "the AAN store holds the misalignment"; fi
 run study aan --config "$tmp/aan.yaml" --cohort awful --db "$tmp/bad.db"
 [[ $(rc) -ne 0 ]] && grep -q -- "--cohort" "$tmp/err" && pass "an unknown cohort" || fail "an unknown cohort"
 finish

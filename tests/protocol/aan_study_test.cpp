@@ -104,14 +104,14 @@ TEST(AanTask, TheNewCoordinationChangesTheElbowOnlyWithTheGirdle) {
 
 TEST(AanTask, MisalignmentComesFromTheGirdleOrFromTheConfiguredOffset) {
   AanStudy s = load_aan_study("", 2);
-  const Misalignment m = aan_misalignment(s);
+  const ShoulderMisalignment m = aan_misalignment(s);
   EXPECT_GT(m.postures, 0);
   EXPECT_GT(m.mean, 0.005);
   EXPECT_LE(m.mean, m.max);
   EXPECT_LT(m.max, 0.08);
   s.shoulder = model::ShoulderModel::kFixed;
   s.misalignment = Vec3(0, 0, 0.02);
-  const Misalignment f = aan_misalignment(s);
+  const ShoulderMisalignment f = aan_misalignment(s);
   EXPECT_NEAR(f.mean, 0.02, 1e-12);
   EXPECT_NEAR(f.max, 0.02, 1e-12);
 }

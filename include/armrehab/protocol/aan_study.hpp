@@ -19,6 +19,7 @@
 #include "armrehab/model/shoulder_rhythm.hpp"
 #include "armrehab/protocol/patients.hpp"
 #include "armrehab/protocol/runner.hpp"
+#include "armrehab/protocol/shoulder.hpp"
 #include "armrehab/protocol/sensitivity.hpp"
 #include "armrehab/protocol/subjects.hpp"
 
@@ -91,12 +92,7 @@ std::vector<ClaimCheck> aan_claims_in_memory(const AanStudy& study, int workers)
 // Misalignment over the study's postures: the distance between the exoskeleton's shoulder centre
 // and the subject's GH centre, over the reference and new-coordination outlines of every subject
 // (sampled at 100 Hz of trial time).
-struct Misalignment {
-  double mean = 0;  // [m]
-  double max = 0;   // [m]
-  int postures = 0;
-};
-Misalignment aan_misalignment(const AanStudy& study);
+ShoulderMisalignment aan_misalignment(const AanStudy& study);
 
 // The robot alone on the task in rigid mode (Kp, Kd = kp_max, kd_max) and transparent mode
 // (Kp = Kd = 0): the per-trial z of every strategy signal. beta = fraction gamma / z_transparent.
