@@ -194,7 +194,13 @@ void add_misalignment(const std::string& shoulder, const protocol::ShoulderMisal
 
 void study_aan(const StudyOptions& o, bool extensions, bool sensitivity, const std::string& cohort) {
   std::vector<std::string> strategies;
-  if (extensions) strategies = {"EEB", "JBJ", "SJB", "SJB_PJ", "BLEND"};
+  if (extensions) {
+    // The configuration's strategies (the FIXED_PD comparator too), then the two extensions.
+    strategies = protocol::load_aan_study(o.config, 0).strategies;
+    for (const char* e : {"SJB_PJ", "BLEND"}) {
+      if (std::find(strategies.begin(), strategies.end(), e) == strategies.end()) strategies.push_back(e);
+    }
+  }
   protocol::AanStudy study = protocol::load_aan_study(o.config, cohort.empty() ? o.subjects : 0, strategies);
   // On patients: the subjects replaced by a cohort of the band (docs/patients.md).
   if (!cohort.empty()) protocol::use_patient_cohort(study, cohort, o.subjects > 0 ? o.subjects : 10, study.seed);

@@ -106,6 +106,13 @@ v = sqlite3.connect(sys.argv[1]).execute("select value from meta where key = ?",
 m = json.loads(v[0])
 assert m["shoulder"] == "rhythm" and 0 < m["mean_mm"] <= m["max_mm"] and m["postures"] > 0, m
 ' "$tmp/aan.db"; then pass "the AAN store holds the misalignment"; else fail "the AAN store holds the misalignment"; fi
+# --extensions adds SJB_PJ and BLEND to the configured strategies, the FIXED_PD comparator kept.
+expect_ok "study aan --extensions" study aan --config "$tmp/aan.yaml" --subjects 1 --extensions \
+  --db "$tmp/ext.db" --json "$tmp/ext.json" --quiet
+cp "$tmp/ext.json" "$tmp/out"
+check_json "the extensions beside the configured strategies" '
+assert set(j["strategies"]) == {"EEB", "JBJ", "SJB", "FIXED_PD", "SJB_PJ", "BLEND"}, sorted(j["strategies"])
+'
 run study aan --config "$tmp/aan.yaml" --cohort awful --db "$tmp/bad.db"
 [[ $(rc) -ne 0 ]] && grep -q -- "--cohort" "$tmp/err" && pass "an unknown cohort" || fail "an unknown cohort"
 finish
