@@ -256,7 +256,6 @@ void study_aan(const StudyOptions& o, bool extensions, bool sensitivity, const s
       return protocol::aan_claims_in_memory(protocol::load_aan_study(path, n, strategies), o.workers);
     }, out);
   }
-  std::vector<protocol::ClaimCheck> claims = protocol::aan_claims(study, m);
   if (!cohort.empty()) {
     const auto table = protocol::aan_cohort_table(study, m);
     for (const auto& row : table) {
@@ -267,9 +266,8 @@ void study_aan(const StudyOptions& o, bool extensions, bool sensitivity, const s
                                      {"cuff_force_peak", number_or_null(row.cuff_force_peak)},
                                      {"trials_to_15_percent", row.trials_to_15 > 0 ? nlohmann::json(row.trials_to_15) : nlohmann::json("never")}});
     }
-    for (auto& c : protocol::aan_patient_claims(table)) claims.push_back(std::move(c));
   }
-  finish_study(o, study.name, r, store::to_claims(claims), out);
+  finish_study(o, study.name, r, store::to_claims(protocol::aan_study_claims(study, m)), out);
 }
 
 void study_transparency(const StudyOptions& o, int repetitions, bool sensitivity) {

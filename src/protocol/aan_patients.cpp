@@ -87,4 +87,12 @@ std::vector<ClaimCheck> aan_patient_claims(const std::vector<AanCohortRow>& tabl
   return out;
 }
 
+std::vector<ClaimCheck> aan_study_claims(const AanStudy& s, const TrialMetrics& m) {
+  std::vector<ClaimCheck> out = aan_claims(s, m);
+  if (!s.patients.empty()) {
+    for (auto& c : aan_patient_claims(aan_cohort_table(s, m))) out.push_back(std::move(c));
+  }
+  return out;
+}
+
 }  // namespace armrehab::protocol

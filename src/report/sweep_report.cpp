@@ -162,7 +162,8 @@ PointStudy load_point_study(const std::string& study, const std::string& config_
       s->name = base_name;  // one study in the store; the point's tag says which cohort
     }
     PointStudy p = common(s, protocol::aan_jobs(*s), protocol::aan_job(*s), protocol::aan_metric_units());
-    p.claims = [s](const store::StudyStore& st) { return protocol::aan_claims(*s, aan_metrics(st, s->trials)); };
+    // On a patient cohort the hypotheses about patients too, as `study aan --cohort` checks them.
+    p.claims = [s](const store::StudyStore& st) { return protocol::aan_study_claims(*s, aan_metrics(st, s->trials)); };
     return p;
   }
   if (study == "interaction") {

@@ -1,5 +1,6 @@
 // The AAN study on patients (protocol/aan_patients.hpp): the cohort replaces the subjects, the
 // table's means and first-fall trial against hand-made trial metrics, and the hypothesis.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -12,7 +13,10 @@ namespace {
 std::map<std::string, double> trial(double kp, double je, double ee, double cuff = 1) {
   std::map<std::string, double> m{{"joint_error", je}, {"ee_error", ee}, {"rms_cuff_force", cuff},
                                   {"peak_cuff_force", 3 * cuff}};
-  for (int i = 1; i <= 4; ++i) m["kp" + std::to_string(i)] = kp;
+  for (int i = 1; i <= 4; ++i) {
+    m["kp" + std::to_string(i)] = kp;
+    m["kd" + std::to_string(i)] = kp / 30;
+  }
   return m;
 }
 
@@ -63,6 +67,27 @@ TEST(AanPatients, TableAveragesTheActiveTrialsAndFindsTheFirstFall) {
   m["EEB"][2][0].erase("rms_cuff_force");
   EXPECT_TRUE(std::isnan(aan_cohort_table(s, m)[0].cuff_force_rms));
   EXPECT_TRUE(std::isnan(aan_cohort_table(s, m)[0].cuff_force_peak));
+}
+
+TEST(AanPatients, StudyClaimsAddTheHypothesisOnPatientsOnly) {
+  AanStudy s;  // the built-in protocol's trial counts and phases
+  TrialMetrics m;
+  for (const char* st : {"EEB", "JBJ", "SJB"}) {
+    m[st].resize(s.trials + 1);
+    for (int k = 1; k <= s.trials; ++k) m[st][k] = {trial(100, std::string(st) == "JBJ" ? 1 : 2, 0.1)};
+  }
+  auto ids = [](const std::vector<ClaimCheck>& c) {
+    std::vector<std::string> out;
+    for (const auto& x : c) out.push_back(x.id);
+    return out;
+  };
+  const auto healthy = ids(aan_study_claims(s, m));
+  EXPECT_EQ(ids(aan_claims(s, m)), healthy);
+  EXPECT_EQ(std::count(healthy.begin(), healthy.end(), "aan_patient.1"), 0);
+  use_patient_cohort(s, "mild", 1, 3);
+  const auto patients = ids(aan_study_claims(s, m));
+  ASSERT_EQ(patients.size(), healthy.size() + 1);
+  EXPECT_EQ(patients.back(), "aan_patient.1");
 }
 
 }  // namespace

@@ -33,5 +33,8 @@ std::vector<AanCohortRow> aan_cohort_table(const AanStudy& study, const TrialMet
 // aan_patient.1: JBJ keeps the joint errors lower than EEB in early rehabilitation, at the cost
 // of more assistance (seed 000's statement about patients, as a hypothesis).
 std::vector<ClaimCheck> aan_patient_claims(const std::vector<AanCohortRow>& table);
+// Every claim of an AAN study's run: aan_claims, and on a patient cohort (study.patients not
+// empty) the hypotheses about patients after them.
+std::vector<ClaimCheck> aan_study_claims(const AanStudy& study, const TrialMetrics& metrics);
 
 }  // namespace armrehab::protocol
