@@ -108,12 +108,14 @@ struct WorkspaceOptions {
   std::string config, db, json;
   int subjects = 0, workers = 0;
   bool quiet = false;
+  protocol::StudyHardware hardware;
 };
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 void study_workspace_load(const WorkspaceOptions& o) {
-  const protocol::WorkspaceLoadStudy study = protocol::load_workspace_load_study(o.config, o.subjects);
+  protocol::WorkspaceLoadStudy study = protocol::load_workspace_load_study(o.config, o.subjects);
+  protocol::set_hardware(study, o.hardware);
   const std::string db = o.db.empty() ? "out/" + study.name + ".db" : o.db;
   const auto dir = std::filesystem::path(db).parent_path();
   if (!dir.empty()) std::filesystem::create_directories(dir);
@@ -121,7 +123,7 @@ void study_workspace_load(const WorkspaceOptions& o) {
   st.set_meta("description", study.description);
   for (const auto& [metric, unit] : protocol::workspace_load_metric_units()) st.set_meta("metric_unit." + metric, unit);
   const std::vector<protocol::SubjectSpec> subjects = protocol::workspace_load_subjects(study);
-  store::StudySink sink(st, {study.name, study.config_yaml, ARMREHAB_VERSION, subjects});
+  store::StudySink sink(st, {study.name, study.config_yaml, ARMREHAB_VERSION, subjects, protocol::identity(o.hardware)});
   protocol::RunnerOptions ro;
   ro.workers = o.workers;
   ro.progress = !o.quiet;
@@ -202,6 +204,7 @@ void register_patient_commands(CLI::App& app) {
   ws->add_option("--subjects", w->subjects, "subjects per cohort (default: the configuration's)")->check(CLI::Range(1, 50));
   ws->add_option("--workers", w->workers, "worker threads (default: the number of cores)")->check(CLI::Range(0, 256));
   ws->add_flag("--quiet", w->quiet, "no progress and no summary on the terminal");
+  add_hardware_options(ws, w->hardware);
   ws->callback([w] { study_workspace_load(*w); });
 }
 

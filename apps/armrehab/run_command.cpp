@@ -48,7 +48,7 @@ void print_text(const protocol::SessionConfig& c, const protocol::SessionResult&
 }
 
 struct HardwareOptions {
-  std::string hardware = "sim", bus = "sim", trace, drives;
+  std::string hardware = "sim", bus = "sim", trace, drives, bus_effects;
 };
 
 void run(const std::string& robot, const std::string& controller, double duration, bool realtime,
@@ -58,6 +58,7 @@ void run(const std::string& robot, const std::string& controller, double duratio
   c.hardware = h.hardware;
   c.bus = h.bus;
   c.trace = h.trace;
+  c.bus_effects = hw::parse_bus_effects(h.bus_effects);
   if (!h.drives.empty()) c.drives = protocol::load_drive_config(h.drives);
   c.support_level = support;
   c.robot = model::robot_kind_from_string(robot);
@@ -97,6 +98,7 @@ void run(const std::string& robot, const std::string& controller, double duratio
   out["mode"] = realtime ? "realtime" : "lockstep";
   out["hardware"] = c.hardware;
   if (c.hardware == "canopen") out["bus"] = c.bus;
+  if (c.bus_effects.any()) out["bus_effects"] = hw::to_string(c.bus_effects);
   out["hardware_log"] = r.hardware_log;
   out["sim_time_s"] = r.sim_time;
   out["wall_time_s"] = r.wall_time;
@@ -132,8 +134,10 @@ void register_run_commands(CLI::App& app) {
       ->check(CLI::IsMember({"sim", "canopen"}));
   cmd->add_option("--bus", hw.bus, "canopen: sim (simulated drives, default) or a SocketCAN interface such as can0");
   cmd->add_option("--trace", hw.trace, "canopen: write every CAN frame to FILE in the candump log format");
-  cmd->add_option("--drives", hw.drives, "canopen: the drive configuration YAML (default: the robot's built-in, "
-                                         "as drives/<robot>.yaml)");
+  cmd->add_option("--drives", hw.drives, "canopen (or --bus-effects): the drive configuration YAML (default: the "
+                                         "robot's built-in, as drives/<robot>.yaml)");
+  cmd->add_option("--bus-effects", hw.bus_effects, "sim: the CANopen path's effects on SimHardware, any of "
+                                                   "rate,delay,velocity,quantise (or all; docs/canopen.md)");
   static bool text = false;
   cmd->add_option("--seed", seed, "random seed");
   cmd->add_flag("--text", text, "print a readable summary instead of JSON");

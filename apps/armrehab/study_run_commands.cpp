@@ -42,7 +42,7 @@ struct StudyOptions {
   std::string shard;      // "K/N": only the jobs i with i % N == K - 1 (docs/cluster.md)
   std::string shard_dir;  // under mpirun: one store per node here
   bool quiet = false;
-  std::string hardware = "sim", bus = "sim";  // interaction: the sessions' hardware
+  protocol::StudyHardware hardware;  // every session's (--hardware, --bus; docs/canopen.md)
 };
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
@@ -88,7 +88,7 @@ StudyRun run_study(const StudyOptions& o, const std::string& name, const std::st
   r.store = std::make_unique<store::StudyStore>(r.db);
   r.store->set_meta("description", description);
   for (const auto& [metric, unit] : units) r.store->set_meta("metric_unit." + metric, unit);
-  store::StudySink sink(*r.store, {name, config_yaml, ARMREHAB_VERSION, subjects});
+  store::StudySink sink(*r.store, {name, config_yaml, ARMREHAB_VERSION, subjects, protocol::identity(o.hardware)});
   protocol::RunnerOptions ro;
   ro.workers = o.workers;
   ro.progress = !o.quiet;
@@ -133,10 +133,7 @@ void finish_study(const StudyOptions& o, const std::string& name, const StudyRun
 
 void study_interaction(const StudyOptions& o) {
   protocol::InteractionStudy study = protocol::load_interaction_study(o.config, o.subjects);
-  study.hardware = o.hardware;
-  study.bus = o.bus;
-  // The record says which hardware ran the sessions (a store is resumed only with the same).
-  if (o.hardware != "sim") study.config_yaml += "\n# hardware: " + o.hardware + ", bus: " + o.bus + "\n";
+  protocol::set_hardware(study, o.hardware);
   const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
                                protocol::interaction_jobs(study), protocol::interaction_job(study),
                                protocol::interaction_metric_units());
@@ -198,6 +195,7 @@ void study_aan(const StudyOptions& o, bool extensions, bool sensitivity, const s
   protocol::AanStudy study = protocol::load_aan_study(o.config, cohort.empty() ? o.subjects : 0, strategies);
   // On patients: the subjects replaced by a cohort of the band (docs/patients.md).
   if (!cohort.empty()) protocol::use_patient_cohort(study, cohort, o.subjects > 0 ? o.subjects : 10, study.seed);
+  protocol::set_hardware(study, o.hardware);
   const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
                                protocol::aan_jobs(study), protocol::aan_job(study),
                                protocol::aan_metric_units());
@@ -249,7 +247,9 @@ void study_aan(const StudyOptions& o, bool extensions, bool sensitivity, const s
   if (sensitivity) {
     const int n = study.sensitivity.subjects;
     add_sensitivity(study.sensitivity, study.name, study.config_yaml, r, [&](const std::string& path) {
-      return protocol::aan_claims_in_memory(protocol::load_aan_study(path, n, strategies), o.workers);
+      protocol::AanStudy reduced = protocol::load_aan_study(path, n, strategies);
+      reduced.hardware = o.hardware;
+      return protocol::aan_claims_in_memory(reduced, o.workers);
     }, out);
   }
   std::vector<protocol::ClaimCheck> claims = protocol::aan_claims(study, m);
@@ -267,7 +267,8 @@ void study_aan(const StudyOptions& o, bool extensions, bool sensitivity, const s
 }
 
 void study_transparency(const StudyOptions& o, int repetitions, bool sensitivity) {
-  const protocol::TransparencyStudy study = protocol::load_transparency_study(o.config, o.subjects, repetitions);
+  protocol::TransparencyStudy study = protocol::load_transparency_study(o.config, o.subjects, repetitions);
+  protocol::set_hardware(study, o.hardware);
   const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
                                protocol::transparency_jobs(study), protocol::transparency_job(study),
                                protocol::transparency_metric_units());
@@ -300,14 +301,17 @@ void study_transparency(const StudyOptions& o, int repetitions, bool sensitivity
   if (sensitivity) {
     const int n = study.sensitivity.subjects;
     add_sensitivity(study.sensitivity, study.name, study.config_yaml, r, [&](const std::string& path) {
-      return protocol::transparency_claims_in_memory(protocol::load_transparency_study(path, n, repetitions), o.workers);
+      protocol::TransparencyStudy reduced = protocol::load_transparency_study(path, n, repetitions);
+      reduced.hardware = o.hardware;
+      return protocol::transparency_claims_in_memory(reduced, o.workers);
     }, out);
   }
   finish_study(o, study.name, r, store::to_claims(protocol::transparency_claims(s)), out);
 }
 
 void study_arm_support(const StudyOptions& o) {
-  const protocol::ArmSupportStudy study = protocol::load_arm_support_study(o.config, o.subjects);
+  protocol::ArmSupportStudy study = protocol::load_arm_support_study(o.config, o.subjects);
+  protocol::set_hardware(study, o.hardware);
   const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
                                protocol::arm_support_jobs(study), protocol::arm_support_job(study),
                                protocol::arm_support_metric_units());
@@ -329,7 +333,8 @@ void study_arm_support(const StudyOptions& o) {
 }
 
 void study_force_field(const StudyOptions& o, double trials_scale, bool sensitivity) {
-  const protocol::ForceFieldStudy study = protocol::load_force_field_study(o.config, o.subjects, trials_scale);
+  protocol::ForceFieldStudy study = protocol::load_force_field_study(o.config, o.subjects, trials_scale);
+  protocol::set_hardware(study, o.hardware);
   const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
                                protocol::force_field_jobs(study), protocol::force_field_job(study),
                                protocol::force_field_metric_units());
@@ -355,7 +360,9 @@ void study_force_field(const StudyOptions& o, double trials_scale, bool sensitiv
   if (sensitivity) {
     const int n = study.sensitivity.subjects;
     add_sensitivity(study.sensitivity, study.name, study.config_yaml, r, [&](const std::string& path) {
-      return protocol::force_field_claims_in_memory(protocol::load_force_field_study(path, n, trials_scale), o.workers);
+      protocol::ForceFieldStudy reduced = protocol::load_force_field_study(path, n, trials_scale);
+      reduced.hardware = o.hardware;
+      return protocol::force_field_claims_in_memory(reduced, o.workers);
     }, out);
   }
   finish_study(o, study.name, r, store::to_claims(protocol::force_field_claims(study, records)), out);
@@ -403,12 +410,10 @@ void register_study_run_commands(CLI::App& app) {
     c->add_option("--shard-dir", o.shard_dir, "under mpirun: each node's first rank coordinates the node and writes "
                                               "its own store here (merged by `store merge`)");
     c->add_flag("--quiet", o.quiet, "no progress and no summary on the terminal");
+    add_hardware_options(c, o.hardware);
   };
   auto* inter = study->add_subcommand("interaction", "The interaction check (studies/interaction_check.yaml)");
   add_common(inter);
-  inter->add_option("--hardware", o.hardware, "sim (default) or canopen (CiA 402 drives, docs/canopen.md)")
-      ->check(CLI::IsMember({"sim", "canopen"}));
-  inter->add_option("--bus", o.bus, "canopen: sim (simulated drives, default) or an interface such as can0");
   inter->callback([] { study_interaction(o); });
   auto* aan = study->add_subcommand("aan", "The AAN error-signal comparison of seed 000 (studies/aan_comparison.yaml)");
   add_common(aan);

@@ -32,6 +32,7 @@ struct SweepOptions {
   int workers = 0;
   bool quiet = false;
   bool list = false;  // print the points, jobs and trials, run nothing
+  protocol::StudyHardware hardware;  // every point's sessions
 };
 
 // Writes text to path through a temporary file and a rename, so that ranks writing the same
@@ -60,7 +61,7 @@ void run_sweep(const SweepOptions& o) {
     const std::string path = point_dir + name;
     write_atomically(path, "# " + spec.file + ", point " + spec.points[p].tag + "\n" + spec.points[p].config_yaml + "\n");
     try {
-      studies.push_back(report::load_point_study(spec.study, path, spec.points[p].special));
+      studies.push_back(report::load_point_study(spec.study, path, spec.points[p].special, o.hardware));
     } catch (const std::exception& e) {
       throw std::invalid_argument(o.file + ": point " + spec.points[p].tag + ": " + e.what());
     }
@@ -114,7 +115,8 @@ void run_sweep(const SweepOptions& o) {
     std::vector<protocol::SubjectSpec> subjects = studies[p].subjects;
     for (auto& s : subjects) s.name = spec.points[p].tag + "/" + s.name;
     sinks.push_back(std::make_unique<store::StudySink>(
-        st, store::StudyInfo{studies[p].name, studies[p].config_yaml, ARMREHAB_VERSION, subjects}));
+        st, store::StudyInfo{studies[p].name, studies[p].config_yaml, ARMREHAB_VERSION, subjects,
+                             protocol::identity(o.hardware)}));
     jobs.add_point(spec.points[p].tag, studies[p].jobs, studies[p].fn, sinks.back().get());
   }
   protocol::RunnerOptions ro;
@@ -186,6 +188,7 @@ void register_sweep_commands(CLI::App& app) {
                                                 "writes its own store here (merged by `store merge`)");
   sweep->add_flag("--list", o.list, "check every point's configuration and print the points, jobs and trials; run nothing");
   sweep->add_flag("--quiet", o.quiet, "no progress and no summary on the terminal");
+  add_hardware_options(sweep, o.hardware);
   sweep->callback([] { run_sweep(o); });
 
   auto* st = app.add_subcommand("store", "Study stores: merge shards (docs/cluster.md)");

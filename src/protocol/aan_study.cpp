@@ -49,6 +49,7 @@ TrialSetup setup(const AanStudy& s, const SubjectSpec& subject, const control::A
   t.config.seed = seed;
   t.config.keep_log = true;
   t.config.with_subject = intended != nullptr;
+  apply(s.hardware, t.config);
   const double dt = s.timestep;
   const Vec3 m = s.misalignment;
   const model::ShoulderModel shoulder = s.shoulder;

@@ -134,7 +134,9 @@ std::vector<Job> arm_support_jobs(const ArmSupportStudy& s) {
   return jobs;
 }
 
-JobFunction arm_support_job(const ArmSupportStudy& study) {
+JobFunction arm_support_job(const ArmSupportStudy& s) {
+  ArmSupportStudy study = s;
+  study.reach.hardware = s.hardware;  // the reaches run on the study's hardware too
   return [study](const Job& job, JobContext& ctx) {
     const SubjectSpec& subject = study.subjects.at(job.subject);
     const bool hold = job.condition.rfind("hold_", 0) == 0;
@@ -155,6 +157,7 @@ JobFunction arm_support_job(const ArmSupportStudy& study) {
         c.body_mass = subject.body_mass;
         c.height = subject.height;
         c.seed = job_seed(job.seed, k);
+        apply(study.hardware, c);
         SessionParts parts;
         parts.start_posture = q0;
         const ShoulderSpec shoulder = study.shoulder;

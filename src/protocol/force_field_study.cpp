@@ -75,6 +75,7 @@ Trial run_trial(const ForceFieldStudy& study, const SubjectSpec& subject, const 
   c.body_mass = subject.body_mass;
   c.height = subject.height;
   c.seed = seed;
+  apply(study.hardware, c);
   SessionParts parts;
   const double dt = study.timestep;
   const ShoulderSpec shoulder = study.shoulder;

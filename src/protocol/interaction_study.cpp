@@ -57,8 +57,7 @@ JobFunction interaction_job(const InteractionStudy& study) {
       c.height = subject.height;
       c.seed = job_seed(job.seed, k);
       c.keep_log = true;
-      c.hardware = study.hardware;
-      c.bus = study.bus;
+      apply(study.hardware, c);
       const SessionResult r = run_session(c);
 
       TrialOutput out;

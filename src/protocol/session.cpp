@@ -37,7 +37,7 @@ double inner_rate(model::RobotKind robot) {
 }
 
 double inner_rate(const SessionConfig& c) {
-  if (c.hardware != "canopen" || c.robot == model::RobotKind::kNone) return inner_rate(c.robot);
+  if ((c.hardware != "canopen" && !c.bus_effects.rate) || c.robot == model::RobotKind::kNone) return inner_rate(c.robot);
   const hw::CanopenConfig d = c.drives ? *c.drives : hw::default_canopen_config(c.robot);
   return 1.0 / d.sync_period;
 }
@@ -57,6 +57,10 @@ void validate(const SessionConfig& c) {
     if (c.bus.empty()) throw std::invalid_argument("session: bus is empty (sim, or an interface such as can0)");
   } else if (!c.trace.empty()) {
     throw std::invalid_argument("session: trace '" + c.trace + "' needs hardware canopen");
+  }
+  if (c.bus_effects.any() && (c.hardware != "sim" || c.robot == model::RobotKind::kNone)) {
+    throw std::invalid_argument("session: bus_effects " + hw::to_string(c.bus_effects) +
+                                " act on SimHardware: they need hardware sim and a robot (canopen has the bus itself)");
   }
   if (c.robot == model::RobotKind::kNone && !c.with_subject) {
     throw std::invalid_argument("session: robot none (the free arm) needs the subject");
@@ -166,8 +170,13 @@ Session::Session(const SessionConfig& c, const SessionParts& parts)
     if (!c.trace.empty()) canopen_->trace(c.trace, 0.0, c.realtime);
     hw_ = canopen_.get();
   } else {
-    hardware_ = std::make_unique<rt::SimHardware>(*plant_, 1.0 / inner_rate(c.robot), subject_.get(), &faults_);
+    hardware_ = std::make_unique<rt::SimHardware>(*plant_, 1.0 / inner_rate(c), subject_.get(), &faults_);
     hw_ = hardware_.get();
+    if (c.bus_effects.on_the_ticks()) {
+      const hw::CanopenConfig drives = c.drives ? *c.drives : hw::default_canopen_config(c.robot);
+      effects_ = std::make_unique<hw::BusEffectsHardware>(*hardware_, drives, c.bus_effects);
+      hw_ = effects_.get();
+    }
   }
   const double rate = 1.0 / hw_->period();
   safety::SafetyLimits limits = safety::default_limits(robot_, 1.0 / rate);

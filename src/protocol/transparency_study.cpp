@@ -169,6 +169,7 @@ TrialOutput run_reach_trial(const TransparencyStudy& study, const SubjectSpec& s
   c.height = subject.height;
   c.seed = seed;
   c.keep_log = true;
+  apply(study.hardware, c);
   SessionParts parts;
   const double dt = study.timestep;
   const Vec3 mis = spec.robot == model::RobotKind::kAble ? study.exo_misalignment : Vec3::Zero();

@@ -167,6 +167,7 @@ JobFunction workspace_load_job(const WorkspaceLoadStudy& study) {
       c.body_mass = patient.body.body_mass;
       c.height = patient.body.height;
       c.seed = job_seed(job.seed, k, 2);
+      apply(study.hardware, c);
       SessionParts parts;
       const ShoulderSpec shoulder = study.shoulder;
       parts.scene = [shoulder](model::SceneSpec& scene) {

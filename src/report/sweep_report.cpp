@@ -153,7 +153,8 @@ std::string csv_field(const std::string& s) {
 }  // namespace
 
 PointStudy load_point_study(const std::string& study, const std::string& config_path,
-                            const std::map<std::string, std::string>& special) {
+                            const std::map<std::string, std::string>& special,
+                            const protocol::StudyHardware& hardware) {
   if (study == "aan") {
     auto s = std::make_shared<protocol::AanStudy>(protocol::load_aan_study(config_path));
     const std::string base_name = s->name;
@@ -161,12 +162,14 @@ PointStudy load_point_study(const std::string& study, const std::string& config_
       protocol::use_patient_cohort(*s, c->second, static_cast<int>(s->subjects.size()), s->seed);
       s->name = base_name;  // one study in the store; the point's tag says which cohort
     }
+    protocol::set_hardware(*s, hardware);
     PointStudy p = common(s, protocol::aan_jobs(*s), protocol::aan_job(*s), protocol::aan_metric_units());
     p.claims = [s](const store::StudyStore& st) { return protocol::aan_claims(*s, aan_metrics(st, s->trials)); };
     return p;
   }
   if (study == "interaction") {
     auto s = std::make_shared<protocol::InteractionStudy>(protocol::load_interaction_study(config_path));
+    protocol::set_hardware(*s, hardware);
     PointStudy p = common(s, protocol::interaction_jobs(*s), protocol::interaction_job(*s),
                           protocol::interaction_metric_units());
     p.claims = [](const store::StudyStore& st) { return protocol::interaction_claims(interaction_metrics(st)); };
@@ -174,6 +177,7 @@ PointStudy load_point_study(const std::string& study, const std::string& config_
   }
   if (study == "transparency") {
     auto s = std::make_shared<protocol::TransparencyStudy>(protocol::load_transparency_study(config_path));
+    protocol::set_hardware(*s, hardware);
     PointStudy p = common(s, protocol::transparency_jobs(*s), protocol::transparency_job(*s),
                           protocol::transparency_metric_units());
     p.signals_for_claims = true;
@@ -184,6 +188,7 @@ PointStudy load_point_study(const std::string& study, const std::string& config_
   }
   if (study == "arm_support") {
     auto s = std::make_shared<protocol::ArmSupportStudy>(protocol::load_arm_support_study(config_path));
+    protocol::set_hardware(*s, hardware);
     PointStudy p = common(s, protocol::arm_support_jobs(*s), protocol::arm_support_job(*s),
                           protocol::arm_support_metric_units());
     p.claims = [s](const store::StudyStore& st) { return protocol::arm_support_claims(*s, arm_support_metrics(st)); };

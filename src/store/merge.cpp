@@ -75,8 +75,10 @@ std::set<std::string> configurations(const StudyStore& s) {
 
 void check_mergeable(const StudyStore& a, const StudyStore& b) {
   const std::string pair = a.path() + " and " + b.path();
-  for (const char* key : {"study", "software_version", "sweep"}) {
-    const std::string va = a.meta(key).value_or(""), vb = b.meta(key).value_or("");
+  for (const char* key : {"study", "software_version", "sweep", "hardware"}) {
+    // No "hardware" key is a SimHardware store (store::StudyInfo::hardware).
+    const std::string none = std::string(key) == "hardware" ? "sim" : "";
+    const std::string va = a.meta(key).value_or(none), vb = b.meta(key).value_or(none);
     if (va == vb) continue;
     if (std::string(key) == "sweep") {
       throw std::runtime_error("store merge: " + pair + " are shards of different sweeps (sweep file " +

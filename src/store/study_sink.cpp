@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 namespace armrehab::store {
@@ -19,6 +20,15 @@ std::string subject_json(const protocol::SubjectSpec& s) {
 
 StudySink::StudySink(StudyStore& store, StudyInfo info) : store_(store), info_(std::move(info)) {
   std::lock_guard<std::mutex> lock(mutex_);
+  // A store from before the record, or a SimHardware one, has no "hardware" key: sim.
+  const std::optional<std::string> held = store_.meta("hardware");
+  const std::string was = held ? *held : "sim";
+  if (was != info_.hardware && (held || !store_.sessions().empty())) {
+    throw std::runtime_error("study store " + store_.path() + " holds sessions run on hardware " + was +
+                             "; this run is on " + info_.hardware +
+                             " (give another --db, or the --hardware and --bus it was run with)");
+  }
+  if (info_.hardware != "sim" || held) store_.set_meta("hardware", info_.hardware);
   store_.set_meta("study", info_.name);
   store_.set_meta("software_version", info_.software_version);
 }

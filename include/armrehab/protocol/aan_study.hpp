@@ -21,6 +21,7 @@
 #include "armrehab/protocol/runner.hpp"
 #include "armrehab/protocol/sensitivity.hpp"
 #include "armrehab/protocol/subjects.hpp"
+#include "armrehab/protocol/study_hardware.hpp"
 
 namespace armrehab::protocol {
 
@@ -64,6 +65,7 @@ struct AanStudy {
   // whose impairments the active subject carries in every phase.
   std::vector<Patient> patients;
   std::string config_yaml;
+  StudyHardware hardware;  // every session's hardware (set_hardware; docs/canopen.md)
 };
 
 // Reads path, or with an empty path the built-in studies/aan_comparison.yaml. strategies_override

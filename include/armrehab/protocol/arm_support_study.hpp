@@ -16,6 +16,7 @@
 #include "armrehab/protocol/shoulder.hpp"
 #include "armrehab/protocol/subjects.hpp"
 #include "armrehab/protocol/transparency_study.hpp"
+#include "armrehab/protocol/study_hardware.hpp"
 
 namespace armrehab::protocol {
 
@@ -38,6 +39,7 @@ struct ArmSupportStudy {
   TransparencyStudy reach;               // targets, start, timing, tracker, subject (from the
                                          // transparency study's built-in configuration)
   std::string config_yaml;
+  StudyHardware hardware;  // every session's hardware (set_hardware; docs/canopen.md)
 };
 
 ArmSupportStudy load_arm_support_study(const std::string& path, int subjects_override = 0);

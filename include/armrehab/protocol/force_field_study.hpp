@@ -27,6 +27,7 @@
 #include "armrehab/protocol/sensitivity.hpp"
 #include "armrehab/protocol/shoulder.hpp"
 #include "armrehab/protocol/subjects.hpp"
+#include "armrehab/protocol/study_hardware.hpp"
 
 namespace armrehab::protocol {
 
@@ -55,6 +56,7 @@ struct ForceFieldStudy {
   ShoulderSpec shoulder;                     // the subject's GH centre (the EMU has no shoulder axes)
   SensitivitySpec sensitivity;               // the `sensitivity` block (empty when absent)
   std::string config_yaml;
+  StudyHardware hardware;  // every session's hardware (set_hardware; docs/canopen.md)
 };
 
 // Reads path, or with an empty path the built-in studies/force_field.yaml. trials_scale in (0, 1]

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "armrehab/protocol/runner.hpp"
+#include "armrehab/protocol/study_hardware.hpp"
 #include "armrehab/protocol/subjects.hpp"
 
 namespace armrehab::protocol {
@@ -29,9 +30,7 @@ struct InteractionStudy {
   int trials = 1;
   double trial_duration = 2.0;  // [s]
   std::string config_yaml;      // the configuration as loaded, for the record
-  // The hardware of every session (SessionConfig::hardware and bus; docs/canopen.md).
-  std::string hardware = "sim";
-  std::string bus = "sim";
+  StudyHardware hardware;       // every session's hardware (set_hardware; docs/canopen.md)
 };
 
 // Reads path, or with an empty path the built-in studies/interaction_check.yaml. Throws

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "armrehab/control/joint_impedance.hpp"
+#include "armrehab/hw/bus_effects.hpp"
 #include "armrehab/hw/canopen_hardware.hpp"
 #include "armrehab/hw/drive_config.hpp"
 #include "armrehab/human/posture_subject.hpp"
@@ -52,6 +53,9 @@ struct SessionConfig {
   std::string bus = "sim";
   std::optional<hw::CanopenConfig> drives;
   std::string trace;
+  // hardware sim only: the CANopen path's effects on SimHardware, each on its own (rate, delay,
+  // velocity, quantise; hw/bus_effects.hpp), with the drive configuration above. None by default.
+  hw::BusEffects bus_effects;
 };
 // robot = none is the free arm: the subject alone, stepped at 10 kHz, no controller, supervisor
 // or executive (the "Free" condition of seed 004, section III).
@@ -78,7 +82,7 @@ struct SessionResult {
 // The inner rate of each robot, as in the papers: 10 kHz for the EMU, 1 kHz for the ABLE.
 double inner_rate(model::RobotKind robot);
 // The inner rate a session runs at: the robot's own with SimHardware, the SYNC rate of the drive
-// configuration with canopen (rates come from the backend).
+// configuration with canopen or with bus_effects.rate (rates come from the backend).
 double inner_rate(const SessionConfig& config);
 // Throws std::invalid_argument on a bad config, naming the field.
 void validate(const SessionConfig& config);
@@ -163,6 +167,7 @@ class Session {
   std::unique_ptr<rt::SimHardware> hardware_;
   std::unique_ptr<hw::CanopenLink> link_;
   std::unique_ptr<hw::CanopenHardware> canopen_;
+  std::unique_ptr<hw::BusEffectsHardware> effects_;  // with config.bus_effects, around hardware_
   rt::HardwareInterface* hw_ = nullptr;  // the one of the two the executive drives
   std::unique_ptr<rt::Executive> executive_;
   Vec3 last_wrist_ = Vec3::Zero();

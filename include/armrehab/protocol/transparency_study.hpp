@@ -18,6 +18,7 @@
 #include "armrehab/protocol/sensitivity.hpp"
 #include "armrehab/protocol/shoulder.hpp"
 #include "armrehab/protocol/subjects.hpp"
+#include "armrehab/protocol/study_hardware.hpp"
 #include "armrehab/sim/tracker.hpp"
 
 namespace armrehab::protocol {
@@ -48,6 +49,7 @@ struct TransparencyStudy {
   ShoulderSpec shoulder;  // the subject's GH centre: fixed, or on the scapulohumeral rhythm
   SensitivitySpec sensitivity;  // the `sensitivity` block (empty when absent)
   std::string config_yaml;
+  StudyHardware hardware;  // every session's hardware (set_hardware; docs/canopen.md)
 };
 
 // Reads path, or with an empty path the built-in studies/transparency.yaml. repetitions_override

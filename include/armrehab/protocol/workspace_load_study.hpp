@@ -20,6 +20,7 @@
 #include "armrehab/protocol/patients.hpp"
 #include "armrehab/protocol/runner.hpp"
 #include "armrehab/protocol/shoulder.hpp"
+#include "armrehab/protocol/study_hardware.hpp"
 
 namespace armrehab::protocol {
 
@@ -39,6 +40,7 @@ struct WorkspaceLoadStudy {
   human::ReachingSubjectParams subject; // feedback gains and delays (noise and seed per trial)
   ShoulderSpec shoulder;                // the subjects' GH centre (`subject` block)
   std::string config_yaml;
+  StudyHardware hardware;  // every session's hardware (set_hardware; docs/canopen.md)
 };
 
 WorkspaceLoadStudy load_workspace_load_study(const std::string& path, int subjects_override = 0);

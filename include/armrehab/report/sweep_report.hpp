@@ -12,6 +12,7 @@
 #include "armrehab/protocol/runner.hpp"
 #include "armrehab/protocol/subjects.hpp"
 #include "armrehab/protocol/sweep.hpp"
+#include "armrehab/protocol/study_hardware.hpp"
 #include "armrehab/store/study_store.hpp"
 
 namespace armrehab::report {
@@ -30,9 +31,11 @@ struct PointStudy {
 
 // Loads the point's study from config_path (the point's configuration, written by the caller) with
 // its special parameters applied. The study's loader checks every value's range and throws
-// std::invalid_argument naming the key; the caller adds the point.
+// std::invalid_argument naming the key; the caller adds the point. Every session runs on hardware
+// (protocol::set_hardware: the point's recorded configuration says which).
 PointStudy load_point_study(const std::string& study, const std::string& config_path,
-                            const std::map<std::string, std::string>& special);
+                            const std::map<std::string, std::string>& special,
+                            const protocol::StudyHardware& hardware = {});
 
 // The claims of one point from the sweep store: its sessions copied (tag stripped) into a store in
 // memory, then checked by the study's own claims code.

@@ -20,6 +20,10 @@ struct StudyInfo {
   std::string config_yaml;          // snapshot stored with every session
   std::string software_version;
   std::vector<protocol::SubjectSpec> subjects;  // indexed by Job::subject
+  // The sessions' hardware (protocol::identity of the study's StudyHardware): "sim" or e.g.
+  // "canopen, bus sim". Kept in meta "hardware" (absent = sim); the sink refuses a store whose
+  // sessions ran on other hardware, so that one store never mixes the two.
+  std::string hardware = "sim";
 };
 
 // controller_state rows are keyed by (subject, robot, strategy = the job's condition). A job
@@ -29,6 +33,7 @@ struct StudyInfo {
 
 class StudySink final : public protocol::ResultSink {
  public:
+  // Throws std::runtime_error in one line when the store's sessions ran on other hardware.
   StudySink(StudyStore& store, StudyInfo info);
   std::vector<int> open_job(const protocol::Job& job) override;
   std::optional<protocol::GainState> resume_gains(const protocol::Job& job) override;
