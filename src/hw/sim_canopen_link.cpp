@@ -35,6 +35,7 @@ SimCanopenLink::SimCanopenLink(sim::Plant& plant, sim::ArmDriver* subject, const
   const bool emu = plant.config().scene.robot == model::RobotKind::kEmu;
   enc0_ = emu ? VecN(plant.output().q_enc) : VecN::Zero(plant.n_robot());
   tau_ = VecN::Zero(plant.n_robot());
+  ext_ = VecN::Zero(plant.n_robot());
   if (faults_) {
     for (int k = 0; k < faults_->size(); ++k) {
       const rt::Fault& f = faults_->at(k);
@@ -52,7 +53,15 @@ void SimCanopenLink::feedback() {
   const bool pots = out.q_pot.size() >= n;
   for (int i = 0; i < n; ++i) {
     const JointDrive& j = config_.joints[i];
-    const double counts = std::round(rad_to_counts(j, out.q_enc[i] - enc0_[i]));
+    double counts = std::round(rad_to_counts(j, out.q_enc[i] - enc0_[i]));
+    // A frozen encoder: the drive reports the position of the fault's start from then on.
+    if (faults_) {
+      if (const rt::Fault* f = faults_->active(rt::FaultType::kFrozenEncoder, out.t); f && f->joint == i) {
+        if (!frozen_) frozen_counts_ = static_cast<std::int32_t>(counts);
+        frozen_ = true;
+        counts = frozen_counts_;
+      }
+    }
     const double vel = std::round(rad_to_counts(j, out.dq[i]));
     auto raw = [&](double q) {
       const double r = std::round(q / config_.pot_scale);
@@ -89,6 +98,14 @@ void SimCanopenLink::cycle() {
     }
     if (const rt::Fault* f = faults_->active(rt::FaultType::kTpdoMissing, t)) {
       if (f->joint < network_.size()) network_.drive(f->joint).drop_tpdos(true);
+    }
+    // An external torque on the joint (a collision), which no drive reports, as on SimHardware.
+    if (const rt::Fault* f = faults_->active(rt::FaultType::kExternalTorque, t)) {
+      if (f->joint < plant_.n_robot() && plant_.external_torque()[f->joint] != rt::kExternalTorque) {
+        ext_ = plant_.external_torque();  // sized at construction: no allocation
+        ext_[f->joint] = rt::kExternalTorque;
+        plant_.set_external_torque(ext_);
+      }
     }
   }
   // 1. The drives take the master's frames: torques act, TPDOs leave.

@@ -55,6 +55,17 @@ void validate(const SessionConfig& c) {
                                   " does not have (use --bus sim)");
     }
     if (c.bus.empty()) throw std::invalid_argument("session: bus is empty (sim, or an interface such as can0)");
+    // SimHardware's sensor faults that the simulated drives do not model: refused, not ignored.
+    for (const std::string& f : c.faults) {
+      const std::string type = f.substr(0, f.find('@'));
+      for (const char* sim_only : {"nan_encoder", "encoder_jump", "velocity_spike", "dead_actuator", "read_timeout"}) {
+        if (type == sim_only) {
+          throw std::invalid_argument("session: fault " + type + " acts on SimHardware only; over canopen the "
+                                      "simulated drives take frozen_encoder, external_torque, drive_fault, "
+                                      "heartbeat_stop, tpdo_missing, sdo_abort, master_silent");
+        }
+      }
+    }
   } else if (!c.trace.empty()) {
     throw std::invalid_argument("session: trace '" + c.trace + "' needs hardware canopen");
   }

@@ -59,6 +59,11 @@ class SimCanopenLink final : public CanopenLink {
   double offset_ = 0;  // bus clock minus plant time [s]
   VecN enc0_;          // encoder reading at power-on [rad]
   VecN tau_;
+  VecN ext_;  // external_torque: the plant's external torque [N m]
+  // frozen_encoder: the joint's position actual held at its value at the fault (the drive's
+  // velocity actual 0x606C is not on the bus: CanopenHardware differences the same counts).
+  bool frozen_ = false;
+  std::int32_t frozen_counts_ = 0;
   bool has_tracker_ = false;
   rt::ElbowSensor tracker_;
 };

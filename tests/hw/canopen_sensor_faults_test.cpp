@@ -1,0 +1,110 @@
+// The sensor faults on the simulated drives (SimCanopenLink): a frozen encoder and an external
+// torque over the bus, against the same faults on SimHardware, and the refusal of SimHardware's
+// other sensor faults over canopen. A frozen encoder's velocity over the bus is differenced from
+// the same frozen counts (0x606C is not in the TPDOs), so stale_sensor rule 2 cannot see it on
+// either backend (docs/safety.md, docs/canopen.md): only the momentum residual can.
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "armrehab/control/joint_impedance.hpp"
+#include "armrehab/protocol/session.hpp"
+
+namespace armrehab::hw {
+namespace {
+
+using protocol::SessionConfig;
+using safety::Cause;
+using safety::SafetyState;
+
+SessionConfig able(const std::string& hardware, const std::string& fault, double duration) {
+  SessionConfig c;
+  c.robot = model::RobotKind::kAble;
+  c.duration = duration;
+  c.hardware = hardware;
+  c.faults = {fault};
+  c.keep_log = true;
+  return c;
+}
+
+// The stiff PD of tests/protocol/momentum_residual_test.cpp: kp 200 N m/rad, kd 5 N m s/rad.
+protocol::SessionParts stiff_law() {
+  protocol::SessionParts parts;
+  parts.controller = [](const model::RobotModel& robot) {
+    control::JointImpedanceParams jp = control::transparent_params(robot.n);
+    jp.kp = VecN::Constant(robot.n, 200.0);
+    jp.kd = VecN::Constant(robot.n, 5.0);
+    return std::make_unique<control::JointImpedanceController>(jp, "joint_impedance");
+  };
+  return parts;
+}
+
+const safety::SafetyEvent* first_trip(const protocol::SessionResult& r) {
+  for (const auto& e : r.events) {
+    if (e.cause != Cause::kEnableRequest) return &e;
+  }
+  return nullptr;
+}
+
+TEST(CanopenSensorFaults, AFrozenEncoderUnderTheTransparentLawGoesUnseenOnBothBackends) {
+  const protocol::SessionResult bus = protocol::Session(able("canopen", "frozen_encoder@0.5:1", 1.5)).run();
+  const protocol::SessionResult sim = protocol::Session(able("sim", "frozen_encoder@0.5:1", 1.5)).run();
+  SessionConfig nominal = able("canopen", "frozen_encoder@0.5:1", 1.5);
+  nominal.faults.clear();
+  const protocol::SessionResult none = protocol::Session(nominal).run();
+  // The drive's position actual holds from the fault (one SYNC later at the controller), and the
+  // velocity differenced from it is zero: rule 2 (|dq| > 0.2 rad/s on a frozen joint) cannot fire.
+  int after = 0;
+  double q_frozen = 0;
+  for (const rt::TickRecord& rec : bus.log) {
+    if (rec.t < 0.51) continue;
+    if (after++ == 0) q_frozen = rec.q[1];
+    EXPECT_EQ(rec.q[1], q_frozen) << "t " << rec.t;
+    EXPECT_EQ(rec.dq[1], 0.0) << "t " << rec.t;
+  }
+  EXPECT_GT(after, 900);
+  EXPECT_EQ(bus.final_state, SafetyState::kEnabled);
+  EXPECT_EQ(first_trip(bus), nullptr) << safety::to_string(first_trip(bus)->cause);
+  EXPECT_EQ(sim.final_state, SafetyState::kEnabled);
+  // The residual's only trace, the step -K_O M dq at the freeze, is the same over the bus
+  // (docs/safety.md: 3.6 N m on SimHardware), and well above the nominal run's.
+  EXPECT_NEAR(bus.peak_residual[1], sim.peak_residual[1], 0.2 * sim.peak_residual[1]);
+  EXPECT_GT(bus.peak_residual[1], 3 * none.peak_residual[1]);
+}
+
+TEST(CanopenSensorFaults, AFrozenEncoderUnderAStiffLawTripsTheResidualOverTheBus) {
+  const protocol::SessionResult r = protocol::Session(able("canopen", "frozen_encoder@0.5:1", 2.0), stiff_law()).run();
+  const safety::SafetyEvent* trip = first_trip(r);
+  ASSERT_NE(trip, nullptr) << "the frozen encoder went undetected over the bus";
+  EXPECT_EQ(trip->cause, Cause::kMomentumResidual) << safety::to_string(trip->cause);
+  EXPECT_EQ(trip->joint, 1);
+}
+
+TEST(CanopenSensorFaults, AnExternalTorqueTripsTheResidualOverTheBus) {
+  SessionConfig c = able("canopen", "external_torque@0.5:3", 1.0);
+  c.with_subject = false;
+  const protocol::SessionResult r = protocol::Session(c, stiff_law()).run();
+  const safety::SafetyEvent* trip = first_trip(r);
+  ASSERT_NE(trip, nullptr) << "the external torque went undetected over the bus";
+  EXPECT_EQ(trip->cause, Cause::kMomentumResidual) << safety::to_string(trip->cause);
+  EXPECT_EQ(trip->joint, 3);
+  EXPECT_GE(trip->t - 0.5, 0.02);  // never before the debounce
+}
+
+TEST(CanopenSensorFaults, SimHardwareOnlySensorFaultsAreRefusedNotIgnored) {
+  for (const char* f : {"nan_encoder@0.5", "encoder_jump@0.5:2", "velocity_spike@1", "dead_actuator@0.1", "read_timeout@0.2"}) {
+    try {
+      protocol::validate(able("canopen", f, 1.0));
+      ADD_FAILURE() << f << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string type = std::string(f).substr(0, std::string(f).find('@'));
+      EXPECT_EQ(std::string(e.what()).rfind("session: fault " + type + " acts on SimHardware only", 0), 0u) << e.what();
+    }
+    EXPECT_NO_THROW(protocol::validate(able("sim", f, 1.0)));
+  }
+}
+
+}  // namespace
+}  // namespace armrehab::hw
