@@ -72,6 +72,8 @@ TEST(CanopenSensorFaults, AFrozenEncoderUnderTheTransparentLawGoesUnseenOnBothBa
   // (docs/safety.md: 3.6 N m on SimHardware), and well above the nominal run's.
   EXPECT_NEAR(bus.peak_residual[1], sim.peak_residual[1], 0.2 * sim.peak_residual[1]);
   EXPECT_GT(bus.peak_residual[1], 3 * none.peak_residual[1]);
+  ::testing::Test::RecordProperty("peak_residual_bus", std::to_string(bus.peak_residual[1]));
+  ::testing::Test::RecordProperty("peak_residual_sim", std::to_string(sim.peak_residual[1]));
 }
 
 TEST(CanopenSensorFaults, AFrozenEncoderUnderAStiffLawTripsTheResidualOverTheBus) {
@@ -80,6 +82,7 @@ TEST(CanopenSensorFaults, AFrozenEncoderUnderAStiffLawTripsTheResidualOverTheBus
   ASSERT_NE(trip, nullptr) << "the frozen encoder went undetected over the bus";
   EXPECT_EQ(trip->cause, Cause::kMomentumResidual) << safety::to_string(trip->cause);
   EXPECT_EQ(trip->joint, 1);
+  ::testing::Test::RecordProperty("delay_s", std::to_string(trip->t - 0.5));
 }
 
 TEST(CanopenSensorFaults, AnExternalTorqueTripsTheResidualOverTheBus) {
@@ -91,6 +94,7 @@ TEST(CanopenSensorFaults, AnExternalTorqueTripsTheResidualOverTheBus) {
   EXPECT_EQ(trip->cause, Cause::kMomentumResidual) << safety::to_string(trip->cause);
   EXPECT_EQ(trip->joint, 3);
   EXPECT_GE(trip->t - 0.5, 0.02);  // never before the debounce
+  ::testing::Test::RecordProperty("delay_s", std::to_string(trip->t - 0.5));
 }
 
 TEST(CanopenSensorFaults, SimHardwareOnlySensorFaultsAreRefusedNotIgnored) {
