@@ -22,8 +22,9 @@ void print_text(const protocol::SessionConfig& c, const protocol::SessionResult&
   std::printf("Session: %s, %s controller, %.1f s %s at %.0f Hz, subject %.0f kg / %.2f m\n",
               model::to_string(c.robot), c.controller.c_str(), r.sim_time,
               c.realtime ? "realtime" : "lockstep", r.inner_rate, c.body_mass, c.height);
-  std::printf("  hardware %s%s%s\n", c.hardware.c_str(), c.hardware == "canopen" ? ", bus " : "",
-              c.hardware == "canopen" ? c.bus.c_str() : "");
+  std::printf("  hardware %s%s%s%s%s\n", c.hardware.c_str(), c.hardware == "canopen" ? ", bus " : "",
+              c.hardware == "canopen" ? c.bus.c_str() : "", c.bus_effects.any() ? ", bus effects " : "",
+              c.bus_effects.any() ? hw::to_string(c.bus_effects).c_str() : "");
   for (const auto& m : r.hardware_log) std::printf("  hardware: %s\n", m.c_str());
   std::printf("  wall time %.2f s (%.1fx real time), %ld ticks\n", r.wall_time,
               r.sim_time / std::max(r.wall_time, 1e-9), r.ticks);
