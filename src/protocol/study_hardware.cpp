@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 
+#include "armrehab/hw/bus_effects.hpp"
+#include "armrehab/protocol/session.hpp"
+
 namespace armrehab::protocol {
 
 void validate(const StudyHardware& h) {

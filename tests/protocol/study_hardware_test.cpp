@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "armrehab/protocol/arm_support_study.hpp"
+#include "armrehab/protocol/session.hpp"
 #include "armrehab/protocol/transparency_study.hpp"
 #include "memory_sink.hpp"
 

@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "armrehab/protocol/session.hpp"
-
 namespace armrehab::protocol {
+
+struct SessionConfig;  // protocol/session.hpp
 
 struct StudyHardware {
   std::string hardware = "sim";  // sim | canopen (SessionConfig::hardware)
