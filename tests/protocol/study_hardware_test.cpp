@@ -117,6 +117,10 @@ TEST(StudyHardware, EmuArmSupportOverTheBusMatchesSimHardware) {
   for (const auto& [key, ta] : a.trials) {
     const TrialOutput& tb = b.trials.at(key);
     EXPECT_FALSE(ta.aborted || tb.aborted) << key.first;
+    // Both parts ran on the bus (the reach through the study's transparency part): the EMU's
+    // 1 kHz loop leaves a trace in every trial.
+    const char* m = ta.phase == "hold" ? "support_force" : "rms_cuff_force";
+    EXPECT_FALSE(testing::same_bits(ta.metrics.at(m), tb.metrics.at(m))) << key.first;
     if (ta.phase != "hold") continue;
     const double f = ta.metrics.at("support_force");
     EXPECT_GT(f, 1.0);
