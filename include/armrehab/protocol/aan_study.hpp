@@ -22,6 +22,7 @@
 #include "armrehab/protocol/shoulder.hpp"
 #include "armrehab/protocol/sensitivity.hpp"
 #include "armrehab/protocol/subjects.hpp"
+#include "armrehab/protocol/study_hardware.hpp"
 
 namespace armrehab::protocol {
 
@@ -65,6 +66,7 @@ struct AanStudy {
   // whose impairments the active subject carries in every phase.
   std::vector<Patient> patients;
   std::string config_yaml;
+  StudyHardware hardware;  // every session's hardware (set_hardware; docs/canopen.md)
 };
 
 // Reads path, or with an empty path the built-in studies/aan_comparison.yaml. strategies_override
