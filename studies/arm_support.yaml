@@ -31,6 +31,37 @@ reach:
 # (de Groot & Brand 2001) and the arm-support law follows it (control/arm_support.hpp); fixed keeps
 # the earlier concentric shoulder.
 subject:
+  # The reaching subject (docs/subjects.md), as in the transparency study. The holds use the
+  # posture subject of `hold` and only this block's shoulder.
+  stiffness: [20, 20, 10, 10]
+  damping: [2.0, 2.0, 1.0, 1.0]
+  delay: 0.05
+  reflex_fraction: 0.5
+  noise_tau: 0.03
+  # The physiological additions (issue 12): trial-by-trial adaptation carried over the reaches,
+  # and the online correction from delayed vision with a per-trial planning error. `adaptation:
+  # none`, `visual_gain: 0` and `plan_noise: 0` give back the subject the law was first validated
+  # with (docs/arm_support.md).
+  adaptation: two_state
+  adaptation_rates: {a_fast: 0.92, b_fast: 0.03, a_slow: 0.996, b_slow: 0.004, a_single: 0.99, b_single: 0.013}
+  visual_delay: 0.1
+  visual_gain: 50
+  plan_noise: 0.004
   shoulder: rhythm
   clavicle_length: 0.15
   rhythm_scale: 1.0
+# One-at-a-time sensitivity of the claims (armrehab study arm-support --sensitivity): each new
+# parameter of the subject at the ends of its published range (protocol::reaching_subject_ranges(),
+# docs/subjects.md and docs/models.md).
+sensitivity:
+  subjects: 2
+  parameters:
+    - {key: subject.adaptation_rates.a_fast, low: 0.59, high: 0.92, source: "Smith, Ghazizadeh & Shadmehr 2006, PLoS Biol 4:e179"}
+    - {key: subject.adaptation_rates.b_fast, low: 0.03, high: 0.21, source: "Smith, Ghazizadeh & Shadmehr 2006, PLoS Biol 4:e179"}
+    - {key: subject.adaptation_rates.a_slow, low: 0.992, high: 0.996, source: "Smith, Ghazizadeh & Shadmehr 2006, PLoS Biol 4:e179"}
+    - {key: subject.adaptation_rates.b_slow, low: 0.004, high: 0.02, source: "Smith, Ghazizadeh & Shadmehr 2006, PLoS Biol 4:e179"}
+    - {key: subject.visual_delay, low: 0.09, high: 0.12, source: "Cross, Cluff, Takei & Scott 2019, J Neurosci"}
+    - {key: subject.visual_gain, low: 25, high: 75, source: "chosen (docs/subjects.md): no published gain in N/m was read; stable range"}
+    - {key: subject.plan_noise, low: 0.002, high: 0.008, source: "van Beers, Haggard & Wolpert 2004, J Neurophysiol 91:1050; Gordon, Ghilardi & Ghez 1994, Exp Brain Res 99:97"}
+    - {key: subject.clavicle_length, low: 0.13, high: 0.17, source: "clavicle length range assumed around the leads' 0.155 m and MoBL-ARMS's 0.14 m (docs/models.md)"}
+    - {key: subject.rhythm_scale, low: 0.84, high: 1.12, source: "GH-to-scapula ratio 2:1 (Inman et al. 1944) to 5:4 (Poppen & Walker 1976)"}

@@ -313,7 +313,7 @@ void study_transparency(const StudyOptions& o, int repetitions, bool sensitivity
   finish_study(o, study.name, r, store::to_claims(protocol::transparency_claims(s)), out);
 }
 
-void study_arm_support(const StudyOptions& o) {
+void study_arm_support(const StudyOptions& o, bool sensitivity) {
   protocol::ArmSupportStudy study = protocol::load_arm_support_study(o.config, o.subjects);
   protocol::set_hardware(study, o.hardware);
   const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
@@ -333,6 +333,14 @@ void study_arm_support(const StudyOptions& o) {
     }
   }
   add_misalignment(model::to_string(study.shoulder.model), protocol::arm_support_misalignment(study), r, out);
+  if (sensitivity) {
+    const int n = study.sensitivity.subjects;
+    add_sensitivity(study.sensitivity, study.name, study.config_yaml, r, [&](const std::string& path) {
+      protocol::ArmSupportStudy reduced = protocol::load_arm_support_study(path, n);
+      protocol::set_hardware(reduced, o.hardware);
+      return protocol::arm_support_claims_in_memory(reduced, o.workers);
+    }, out);
+  }
   finish_study(o, study.name, r, store::to_claims(protocol::arm_support_claims(study, m)), out);
 }
 
@@ -443,7 +451,9 @@ void register_study_run_commands(CLI::App& app) {
   auto* as = study->add_subcommand("arm-support",
                                    "The arm-weight support validation on the EMU (studies/arm_support.yaml)");
   add_common(as);
-  as->callback([] { study_arm_support(o); });
+  as->add_flag("--sensitivity", sensitivity,
+               "also run the sensitivity table (the configuration's sensitivity block, reduced cohort)");
+  as->callback([] { study_arm_support(o, sensitivity); });
 
   auto* ff = study->add_subcommand("force-field",
                                    "The force-field adaptation experiment on the EMU (studies/force_field.yaml)");

@@ -55,15 +55,17 @@ std::string reach_condition(double level) { return "reach_" + percent(level); }
 
 ArmSupportStudy load_arm_support_study(const std::string& path, int subjects_override) {
   const ConfigNode root = ConfigNode::load_study(path, "arm_support.yaml");
-  root.only({"study", "description", "seed", "subjects", "subject", "hold", "reach"});
+  root.only({"study", "description", "seed", "subjects", "subject", "hold", "reach", "sensitivity"});
   ArmSupportStudy s;
   s.name = root.text("study");
   s.description = root.text("description");
   s.seed = static_cast<std::uint64_t>(root.integer("seed", 0, 1 << 30));
   s.subjects = read_subjects(root.child("subjects"), subjects_override);
-  const ConfigNode sub = root.child("subject");
-  sub.only(shoulder_keys());
-  s.shoulder = read_shoulder(sub);
+  // The reaches are the transparency study's (targets, start, timing, tracker), with this file's
+  // subject: the physiological reaching subject of docs/subjects.md (issue 12), whose shoulder
+  // is also the holds'.
+  s.reach = load_transparency_study("", 0, 1);
+  s.reach.adaptation = detail::read_reaching_subject(root.child("subject"), s.reach.subject, s.shoulder);
   auto levels = [&](const ConfigNode& n) {
     const size_t count = n.child("levels").items().size();
     if (count < 1 || count > 5) throw std::invalid_argument(n.file() + ": " + n.path() + ".levels: 1 to 5 levels");
@@ -93,15 +95,10 @@ ArmSupportStudy load_arm_support_study(const std::string& path, int subjects_ove
   s.reach_levels = levels(r);
   s.reach_repetitions = r.integer("repetitions", 1, 20);
   s.gravity_fraction = r.number("gravity_fraction", 0, 1);
-  // The reaches themselves are the transparency study's (targets, start, timing, tracker).
-  s.reach = load_transparency_study("", 0, s.reach_repetitions);
+  s.reach.repetitions = s.reach_repetitions;
   s.reach.subjects = s.subjects;
   s.reach.shoulder = s.shoulder;
-  // The arm-support validation keeps the subject it was validated with: no online correction,
-  // planning error or adaptation (docs/arm_support.md).
-  s.reach.subject.visual_gain = 0;
-  s.reach.subject.plan_noise = 0;
-  s.reach.adaptation.model = human::AdaptationModel::kNone;
+  if (root.has("sensitivity")) s.sensitivity = read_sensitivity(root.child("sensitivity"));
   s.config_yaml = root.dump();
   // Every posture within the EMU's reach for every subject.
   const Vec3 base = model::SceneSpec{}.emu_base;
@@ -357,6 +354,24 @@ ShoulderMisalignment arm_support_misalignment(const ArmSupportStudy& s) {
   for (const sim::Vec4& q : s.postures) out.add(gh_centre(s.shoulder, q).norm());
   out.finish();
   return out;
+}
+
+std::vector<ClaimCheck> arm_support_claims_in_memory(const ArmSupportStudy& s, int workers) {
+  MemorySink sink;
+  run_in_memory(arm_support_jobs(s), arm_support_job(s), workers, "arm-support", sink);
+  // The metrics as `armrehab study arm-support` reads them from a store: completed trials in
+  // index order, per condition and subject.
+  std::map<std::string, std::map<std::string, std::map<int, std::map<std::string, double>>>> by_index;
+  for (const auto& [job, trial] : sink.trials()) {
+    if (!trial.aborted) by_index[job.condition][s.subjects.at(job.subject).name][trial.index] = trial.metrics;
+  }
+  SupportMetrics m;
+  for (const auto& [condition, subjects] : by_index) {
+    for (const auto& [subject, trials] : subjects) {
+      for (const auto& [index, metrics] : trials) m[condition][subject].push_back(metrics);
+    }
+  }
+  return arm_support_claims(s, m);
 }
 
 }  // namespace armrehab::protocol

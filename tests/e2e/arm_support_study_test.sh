@@ -29,7 +29,7 @@ study: arm_support_small
 description: a small validation for the end-to-end test
 seed: 3
 subjects: [{name: A, body_mass: 72, height: 1.74, motor_noise: 0.02}]
-subject: {shoulder: rhythm, clavicle_length: 0.15, rhythm_scale: 1.0}
+subject: {stiffness: [20, 20, 10, 10], damping: [2.0, 2.0, 1.0, 1.0], delay: 0.05, reflex_fraction: 0.5, noise_tau: 0.03, adaptation: two_state, adaptation_rates: {a_fast: 0.92, b_fast: 0.03, a_slow: 0.996, b_slow: 0.004, a_single: 0.99, b_single: 0.013}, visual_delay: 0.1, visual_gain: 50, plan_noise: 0.004, shoulder: rhythm, clavicle_length: 0.15, rhythm_scale: 1.0}
 hold:
   levels: [0.0, 1.0]
   abduction_deg: [0]
@@ -68,7 +68,7 @@ study: far
 description: unreachable
 seed: 1
 subjects: [{name: A, body_mass: 72, height: 1.74}]
-subject: {shoulder: rhythm, clavicle_length: 0.15, rhythm_scale: 1.0}
+subject: {stiffness: [20, 20, 10, 10], damping: [2.0, 2.0, 1.0, 1.0], delay: 0.05, reflex_fraction: 0.5, noise_tau: 0.03, adaptation: two_state, adaptation_rates: {a_fast: 0.92, b_fast: 0.03, a_slow: 0.996, b_slow: 0.004, a_single: 0.99, b_single: 0.013}, visual_delay: 0.1, visual_gain: 50, plan_noise: 0.004, shoulder: rhythm, clavicle_length: 0.15, rhythm_scale: 1.0}
 hold: {levels: [0.0], abduction_deg: [0], flexion_deg: [-60], elbow_deg: [0], rotation_deg: 0, hold_time: 2, measure_window: 0.5, stiffness: 150, damping: 8}
 reach: {levels: [0.0], repetitions: 1, gravity_fraction: 0.5}
 YAML

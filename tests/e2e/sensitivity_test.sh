@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End to end: `--sensitivity` of the transparency and force-field studies on tiny configurations
+# End to end: `--sensitivity` of the transparency, force-field and arm-support studies on tiny configurations
 # (one subject, one repetition or 2 % of the trials, the sensitivity block cut to two or one
 # parameters, about 10-20 s): the summary's rows {parameter, low, high, source, claims_low,
 # claims_high} are the configured ones, their claim ids are the study's, and the report shows the
@@ -17,6 +17,11 @@ cut_block "$studies/transparency.yaml" "visual_delay|clavicle_length"
 cp "$tmp/cut.yaml" "$tmp/tr.yaml"
 cut_block "$studies/force_field.yaml" "rhythm_scale"
 cp "$tmp/cut.yaml" "$tmp/ff.yaml"
+# The arm-support study cut to 2 postures and one repetition of the reaches.
+cut_block "$studies/arm_support.yaml" "rhythm_scale"
+sed -e 's/^  abduction_deg: \[0, 30\]/  abduction_deg: [30]/' -e 's/^  flexion_deg: \[0, 15, 30, 45, 60\]/  flexion_deg: [0, 60]/' \
+  -e 's/^  elbow_deg: \[60, 100\]/  elbow_deg: [100]/' -e 's/^  repetitions: 2/  repetitions: 1/' \
+  -e 's/^  levels: \[0.0, 0.5, 1.0\]/  levels: [0.0, 1.0]/' "$tmp/cut.yaml" >"$tmp/as.yaml"
 
 expect_ok "study transparency --sensitivity, tiny" study transparency --config "$tmp/tr.yaml" --subjects 1 \
   --repetitions 1 --sensitivity --db "$tmp/tr/tr.db" --json "$tmp/tr.json" --quiet
@@ -55,6 +60,18 @@ assert [r["parameter"] for r in rows] == ["subject.rhythm_scale"], rows
 assert (rows[0]["low"], rows[0]["high"]) == (0.84, 1.12), rows
 assert set(rows[0]["claims_low"]) <= ids and set(rows[0]["claims_high"]) <= ids, (rows, ids)
 assert j["shoulder"] == "rhythm"
+'
+expect_ok "study arm-support --sensitivity, tiny" study arm-support --config "$tmp/as.yaml" --subjects 1 \
+  --sensitivity --db "$tmp/as/as.db" --json "$tmp/as.json" --quiet
+cp "$tmp/as.json" "$tmp/out"
+check_json "arm-support: the configured row with claim ids of the study" '
+ids = {c["id"] for c in j["claims"]}
+rows = j["sensitivity"]
+assert [r["parameter"] for r in rows] == ["subject.rhythm_scale"], rows
+assert (rows[0]["low"], rows[0]["high"]) == (0.84, 1.12), rows
+assert set(rows[0]["claims_low"]) <= ids and set(rows[0]["claims_high"]) <= ids, (rows, ids)
+c = j["sensitivity_cohort"]
+assert c["subjects"] == 1 and set(c["claims_at_defaults"]) <= ids, c
 '
 # A block without parameters: one line naming the flag.
 grep -v -- "- {key: subject\." "$studies/force_field.yaml" | sed 's/^  parameters:$/  parameters: []/' >"$tmp/none.yaml"

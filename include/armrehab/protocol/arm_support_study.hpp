@@ -13,6 +13,7 @@
 
 #include "armrehab/human/reaching_subject.hpp"
 #include "armrehab/protocol/runner.hpp"
+#include "armrehab/protocol/sensitivity.hpp"
 #include "armrehab/protocol/shoulder.hpp"
 #include "armrehab/protocol/subjects.hpp"
 #include "armrehab/protocol/transparency_study.hpp"
@@ -38,6 +39,7 @@ struct ArmSupportStudy {
   double gravity_fraction = 0.5;         // of the weak subject
   TransparencyStudy reach;               // targets, start, timing, tracker, subject (from the
                                          // transparency study's built-in configuration)
+  SensitivitySpec sensitivity;  // the `sensitivity` block (empty when absent)
   std::string config_yaml;
   StudyHardware hardware;  // every session's hardware (set_hardware; docs/canopen.md)
 };
@@ -55,6 +57,8 @@ std::string reach_condition(double level);
 // of every subject: by_condition[condition][subject] = metrics of its trials in order.
 using SupportMetrics = std::map<std::string, std::map<std::string, std::vector<std::map<std::string, double>>>>;
 std::vector<ClaimCheck> arm_support_claims(const ArmSupportStudy& study, const SupportMetrics& metrics);
+// The study run in memory (MemorySink, no store) and its claims, for the sensitivity table.
+std::vector<ClaimCheck> arm_support_claims_in_memory(const ArmSupportStudy& study, int workers);
 
 // The distance between the law's calibrated shoulder centre (the GH centre at rest) and the
 // subject's GH centre over the hold postures. With the girdle the law follows the GH centre on the
