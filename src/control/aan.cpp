@@ -120,12 +120,11 @@ ControlStatus AanController::update(const ControlInput& in, VecN& tau) {
   return ControlStatus::kOk;
 }
 
-double AanController::alpha_hf(const VecN& q) {
+double AanController::alpha_hf(model::RobotData& at) const {
   const model::RobotModel& r = comp_.robot();
-  model::set_configuration(r, kin_, q);
-  const Vec3 s = model::frame_position(r, kin_, r.site_shoulder);
-  const Vec3 e = model::frame_position(r, kin_, r.site_elbow);
-  const Vec3 w = model::frame_position(r, kin_, r.site_wrist);
+  const Vec3 s = model::frame_position(r, at, r.site_shoulder);
+  const Vec3 e = model::frame_position(r, at, r.site_elbow);
+  const Vec3 w = model::frame_position(r, at, r.site_wrist);
   const Vec3 u = (e - s).normalized();
   const Vec3 f = (w - e).normalized();
   return std::acos(std::clamp(u.dot(f), -1.0, 1.0));
@@ -140,17 +139,23 @@ AanSample AanController::sample(const ControlInput& in) {
   for (int i = 0; i < n; ++i) {
     out.joint[i] = std::abs(in.q_r[i] - in.q[i]) + params_.xi * std::abs(in.dq_r[i] - in.dq[i]);
   }
-  // End effector: p = FK(q), v = J dq, against FK(q_r), J(q_r) dq_r.
-  model::set_configuration(r, kin_, in.q);
-  const Vec3 p = model::frame_position(r, kin_, r.site_ee);
-  const Vec3 v = model::frame_jacobian(r, kin_, r.site_ee) * in.dq;
+  // End effector: p = FK(q), v = J dq, against FK(q_r), J(q_r) dq_r; the elbow angle at both.
+  // At q the compensation's model already holds this tick's configuration when update() ran
+  // on the same q (its frames are then those a new set_configuration would give, bit for bit).
+  model::RobotData* at_q = &comp_.data();
+  if (!model::configured_at(r, *at_q, in.q, kin_.qp)) {
+    model::set_configuration(r, kin_, in.q);
+    at_q = &kin_;
+  }
+  const Vec3 p = model::frame_position(r, *at_q, r.site_ee);
+  const Vec3 v = model::frame_jacobian(r, *at_q, r.site_ee) * in.dq;
+  const double a = alpha_hf(*at_q);
   model::set_configuration(r, kin_, in.q_r);
   const Vec3 p_r = model::frame_position(r, kin_, r.site_ee);
   const Vec3 v_r = model::frame_jacobian(r, kin_, r.site_ee) * in.dq_r;
+  const double a_r = alpha_hf(kin_);
   out.ee = (p_r - p).norm() + params_.xi * (v - v_r).norm();
   // Elbow angle and its rate by a difference over the outer period.
-  const double a = alpha_hf(in.q);
-  const double a_r = alpha_hf(in.q_r);
   double da = 0, da_r = 0;
   if (have_prev_) {
     da = (a - alpha_prev_) / outer_dt_;

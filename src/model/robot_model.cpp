@@ -1,6 +1,7 @@
 #include "armrehab/model/robot_model.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -137,10 +138,19 @@ RobotData make_data(const RobotModel& model) {
   d.jac_buf.assign(3 * m->nv, 0.0);
   d.vec_buf.assign(m->nv, 0.0);
   d.mass_buf.assign(m->nv * m->nv, 0.0);
+  d.of = m;
+  d.qp_set = VecN::Zero(model.n_passive);
   return d;
 }
 
 namespace {
+
+// Bit-for-bit equality (so that -0 and 0 differ, and a NaN never matches).
+bool same_bits(const VecN& a, const VecN& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
 void write_qpos(const RobotModel& model, RobotData& data) {
   const mjModel* m = model.mj.get();
   mjData* d = data.mj.get();
@@ -160,6 +170,8 @@ void write_qpos(const RobotModel& model, RobotData& data) {
   // cdof_dot that mj_rne reads keep the zeros mj_makeData gave them.
   mj_kinematics(m, d);
   mj_comPos(m, d);
+  data.qp_set = data.qp;
+  ++data.configurations;
 }
 }  // namespace
 
@@ -171,6 +183,11 @@ void set_configuration(const RobotModel& model, RobotData& data, const VecN& q) 
 void set_passive(const RobotModel& model, RobotData& data, const VecN& qp) {
   data.qp = qp;
   write_qpos(model, data);
+}
+
+bool configured_at(const RobotModel& model, const RobotData& data, const VecN& q, const VecN& qp) {
+  return data.of == model.mj.get() && data.configurations > 0 && same_bits(data.q, q) &&
+         same_bits(data.qp_set, qp);
 }
 
 const Vec3& frame_position(const RobotModel& model, RobotData& data, int site) {
@@ -211,6 +228,7 @@ const VecN& gravity(const RobotModel& model, RobotData& data) {
     for (int v = 0; v < m->nv; ++v) s += model.T(v, i) * data.vec_buf[v];
     data.g[i] = s;
   }
+  data.gravity_of = data.configurations;
   return data.g;
 }
 

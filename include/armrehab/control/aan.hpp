@@ -94,7 +94,8 @@ class AanController final : public Controller {
   const AanParams& params() const { return params_; }
 
  private:
-  double alpha_hf(const VecN& q);  // elbow angle from the segment directions [rad]
+  // Elbow angle from the segment directions [rad], at the configuration `at` holds.
+  double alpha_hf(model::RobotData& at) const;
 
   AanParams params_;
   Compensation comp_;

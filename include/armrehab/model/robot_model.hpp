@@ -69,6 +69,12 @@ struct RobotData {
   std::vector<double> jac_buf;  // 3 x nv scratch
   std::vector<double> vec_buf;  // nv scratch
   std::vector<double> mass_buf;  // nv x nv scratch
+  // What the positions and inertias in mj were computed from, so that a caller can reuse them
+  // (configured_at()) instead of computing them again at the same configuration.
+  const mjModel* of = nullptr;  // the MuJoCo model of the RobotModel make_data() sized this for
+  VecN qp_set;             // the passive angles the last set_configuration() applied (n_passive)
+  long configurations = 0;  // set_configuration() and set_passive() calls so far
+  long gravity_of = -1;     // `configurations` when gravity() last wrote g
 };
 
 // Compiles the chain from the scene's templates. The arm chain uses the scene's anthropometrics.
@@ -78,6 +84,14 @@ RobotData make_data(const RobotModel& model);
 // Sets q (and the passive angles, if the model has any) and computes positions and inertias.
 void set_configuration(const RobotModel& model, RobotData& data, const VecN& q);
 void set_passive(const RobotModel& model, RobotData& data, const VecN& qp);
+
+// True when data belongs to model and its last set_configuration() (or set_passive()) was at
+// exactly q and the passive angles qp, bit for bit: its positions, inertias, frames and Jacobians
+// are those that setting q and qp on any data of model computes. Code that writes data.mj's
+// positions itself must not rely on it. gravity_current() adds that gravity() has run since, so
+// that data.g is g(q).
+bool configured_at(const RobotModel& model, const RobotData& data, const VecN& q, const VecN& qp);
+inline bool gravity_current(const RobotData& data) { return data.gravity_of == data.configurations; }
 
 // After set_configuration(): a site's world position, its Jacobian d p / d q, the torque that
 // holds the chain against gravity, and the joint-space inertia. Each writes its field and returns it.
