@@ -112,7 +112,7 @@ ControlStatus AanController::update(const ControlInput& in, VecN& tau) {
     tau = u_;  // hold the last compensation
     return ControlStatus::kNonFiniteInput;
   }
-  u_ = comp_.update(in.q, in.dq);
+  u_ = comp_.update(in.q, in.dq, in.model_at_q);
   tau = u_;
   if (!active_) return ControlStatus::kNotActive;
   // tau = u + Kp (q_r - q) + Kd (dq_r - dq)
@@ -140,9 +140,9 @@ AanSample AanController::sample(const ControlInput& in) {
     out.joint[i] = std::abs(in.q_r[i] - in.q[i]) + params_.xi * std::abs(in.dq_r[i] - in.dq[i]);
   }
   // End effector: p = FK(q), v = J dq, against FK(q_r), J(q_r) dq_r; the elbow angle at both.
-  // At q the compensation's model already holds this tick's configuration when update() ran
-  // on the same q (its frames are then those a new set_configuration would give, bit for bit).
-  model::RobotData* at_q = &comp_.data();
+  // At q the model the compensation used this tick (the executive's, or its own) holds the
+  // configuration already: its frames are those a new set_configuration would give, bit for bit.
+  model::RobotData* at_q = &comp_.model_at(in.q, in.model_at_q);
   if (!model::configured_at(r, *at_q, in.q, kin_.qp)) {
     model::set_configuration(r, kin_, in.q);
     at_q = &kin_;

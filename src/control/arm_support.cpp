@@ -134,7 +134,7 @@ ControlStatus ArmSupport::update(const ControlInput& in, VecN& tau) {
   }
   q_last_ = in.q;
   comp_.set_passive(in.q_passive);
-  u_ = comp_.update(in.q, in.dq);
+  u_ = comp_.update(in.q, in.dq, in.model_at_q);
   tau = u_;
   if (!active_) {
     force_.setZero();
@@ -145,9 +145,8 @@ ControlStatus ArmSupport::update(const ControlInput& in, VecN& tau) {
   have_t_ = true;
 
   // The posture: W from the EMU, E from the external sensor, S from calibration.
-  // The compensation has just placed its model at (q, q_passive); without gravity it did not.
-  model::RobotData& d = comp_.data();
-  if (!p_.compensation.gravity) model::set_configuration(r, d, in.q);
+  // The model at (q, q_passive), as the compensation has just used it.
+  model::RobotData& d = comp_.model_at(in.q, in.model_at_q);
   const Vec3 W = model::frame_position(r, d, r.site_ee);
   if (p_.shoulder_rhythm && in.elbow.valid && in.elbow.p.allFinite()) shoulder_ = shoulder_on_rhythm(rhythm_, p_.shoulder, in.elbow.p);
   const Vec3& S = shoulder_;

@@ -29,11 +29,15 @@ void Compensation::set_passive(const VecN& q_passive) {
   if (robot_->n_passive > 0) data_.qp = q_passive;
 }
 
-const VecN& Compensation::update(const VecN& q, const VecN& dq) {
+const VecN& Compensation::update(const VecN& q, const VecN& dq, model::RobotData* at_q) {
   const model::RobotModel& r = *robot_;
   if (params_.gravity) {
-    model::set_configuration(r, data_, q);
-    g_ = model::gravity(r, data_);
+    if (at_q && model::configured_at(r, *at_q, q, data_.qp) && model::gravity_current(*at_q)) {
+      g_ = at_q->g;
+    } else {
+      model::set_configuration(r, data_, q);
+      g_ = model::gravity(r, data_);
+    }
   } else {
     g_.setZero();
   }
@@ -46,6 +50,13 @@ const VecN& Compensation::update(const VecN& q, const VecN& dq) {
     }
   }
   return u_;
+}
+
+model::RobotData& Compensation::model_at(const VecN& q, model::RobotData* at_q) {
+  const model::RobotModel& r = *robot_;
+  if (at_q && model::configured_at(r, *at_q, q, data_.qp)) return *at_q;
+  if (!model::configured_at(r, data_, q, data_.qp)) model::set_configuration(r, data_, q);
+  return data_;
 }
 
 }  // namespace armrehab::control

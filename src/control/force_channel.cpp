@@ -60,11 +60,10 @@ ControlStatus ForceChannelController::update(const ControlInput& in, VecN& tau) 
   }
   q_last_ = in.q;
   if (in.q_passive.size() > 0) comp_.set_passive(in.q_passive);
-  u_ = comp_.update(in.q, in.dq);
+  u_ = comp_.update(in.q, in.dq, in.model_at_q);
   tau = u_;
   if (!active_) return ControlStatus::kNotActive;
-  model::RobotData& d = comp_.data();
-  if (!params_.compensation.gravity) model::set_configuration(*robot_, d, in.q);
+  model::RobotData& d = comp_.model_at(in.q, in.model_at_q);
   const Vec3& p = model::frame_position(*robot_, d, robot_->site_ee);
   const Mat3N& J = model::frame_jacobian(*robot_, d, robot_->site_ee);
   // e = n . (p - p_0), v_n = n . (J dq), F = -(K e + D v_n) n, tau += J^T F

@@ -50,12 +50,11 @@ ControlStatus ForceFieldController::update(const ControlInput& in, VecN& tau) {
   }
   q_last_ = in.q;
   if (in.q_passive.size() > 0) comp_.set_passive(in.q_passive);
-  u_ = comp_.update(in.q, in.dq);
+  u_ = comp_.update(in.q, in.dq, in.model_at_q);
   tau = u_;
   if (!active_) return ControlStatus::kNotActive;
   // v = J_ee dq;  F = [B v_xy; 0];  tau += J_ee^T F
-  model::RobotData& d = comp_.data();
-  if (!params_.compensation.gravity) model::set_configuration(*robot_, d, in.q);
+  model::RobotData& d = comp_.model_at(in.q, in.model_at_q);
   const Mat3N& J = model::frame_jacobian(*robot_, d, robot_->site_ee);
   const Vec3 v = J * in.dq;
   force_.head<2>() = params_.field * v.head<2>();

@@ -52,7 +52,7 @@ ControlStatus HostTorqueController::update(const ControlInput& in, VecN& tau) {
   }
   q_last_ = in.q;
   if (in.q_passive.size() > 0) comp_.set_passive(in.q_passive);
-  u_ = comp_.update(in.q, in.dq);
+  u_ = comp_.update(in.q, in.dq, in.model_at_q);
   tau = u_;
   if (!active_) return ControlStatus::kNotActive;
   // tau = u + tau_h

@@ -133,7 +133,7 @@ ControlStatus JointImpedanceController::update(const ControlInput& in, VecN& tau
   q_last_ = in.q;
   dq_last_ = in.dq;
   if (in.q_passive.size() > 0) comp_.set_passive(in.q_passive);
-  u_ = comp_.update(in.q, in.dq);
+  u_ = comp_.update(in.q, in.dq, in.model_at_q);
   tau = u_;
   if (!active_) return ControlStatus::kNotActive;
   // tau = u + Kp (q_r - q) + Kd (dq_r - dq)

@@ -10,9 +10,44 @@
 namespace armrehab::model {
 namespace {
 
-Mat3 rot_x(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
-Mat3 rot_y(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
-Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+// Rotations about the axes, entry for entry as Eigen::AngleAxisd(a, axis).toRotationMatrix()
+// computes them (its diagonal term on the axis, (1 - c) + c, is not always exactly 1, and its
+// zeros are +0), so that the shoulder's results do not depend on which one is called; without
+// the general axis's arithmetic, and without trigonometry for a zero angle (sin(+-0) = +-0,
+// cos(+-0) = 1 exactly).
+void sin_cos(double a, double& s, double& c) {
+  if (a == 0.0) {
+    s = a;
+    c = 1.0;
+  } else {
+    s = std::sin(a);
+    c = std::cos(a);
+  }
+}
+
+Mat3 rot_x(double a) {
+  double s, c;
+  sin_cos(a, s, c);
+  Mat3 r;
+  r << (1.0 - c) + c, 0.0, 0.0, 0.0, c, 0.0 - s, 0.0, 0.0 + s, c;
+  return r;
+}
+
+Mat3 rot_y(double a) {
+  double s, c;
+  sin_cos(a, s, c);
+  Mat3 r;
+  r << c, 0.0, 0.0 + s, 0.0, (1.0 - c) + c, 0.0, 0.0 - s, 0.0, c;
+  return r;
+}
+
+Mat3 rot_z(double a) {
+  double s, c;
+  sin_cos(a, s, c);
+  Mat3 r;
+  r << c, 0.0 - s, 0.0, 0.0 + s, c, 0.0, 0.0, 0.0, (1.0 - c) + c;
+  return r;
+}
 
 // R = R_Y(y) R_Z(z) R_X(x), angles in degrees, frame D.
 Mat3 yzx(const Vec3& deg) {
@@ -117,8 +152,9 @@ HumerusAngles humerus_angles(const Eigen::Vector4d& q) {
   HumerusAngles h;
   // atan2 rather than acos(-u_z): acos loses half the digits near the hanging arm, where the
   // girdle's fixed-point IK then cycled at 4e-10 m instead of converging.
-  h.elevation = std::atan2(std::hypot(u.x(), u.y()), -u.z());
-  h.plane = std::hypot(u.x(), u.y()) < 1e-12 ? 0.0 : std::atan2(u.x(), -u.y());
+  const double horizontal = std::hypot(u.x(), u.y());
+  h.elevation = std::atan2(horizontal, -u.z());
+  h.plane = horizontal < 1e-12 ? 0.0 : std::atan2(u.x(), -u.y());
   return h;
 }
 

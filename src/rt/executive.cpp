@@ -219,6 +219,7 @@ void Executive::tick() {
     in_.elbow = hs_.elbow;
   }
   in_.t = t_;
+  in_.model_at_q = &data_;  // the law checks that it holds in_.q (model::configured_at)
   // Safety quantities from the controller-side model: gravity at q and end-effector speed.
   const bool finite = in_.q.allFinite() && in_.dq.allFinite() && in_.q_passive.allFinite();
   double ee_speed = 0;

@@ -28,12 +28,18 @@ class Compensation {
   // May allocate: keeps a reference to robot and sizes its scratch.
   void configure(const model::RobotModel& robot, const CompensationParams& params);
   // Real-time safe. Writes and returns u (n). For the EMU, set the passive wrist angles first.
-  const VecN& update(const VecN& q, const VecN& dq);
+  // at_q (ControlInput::model_at_q): g(q) is taken from it when it is this robot's model at
+  // exactly q and the passive angles with gravity computed, the same numbers bit for bit.
+  const VecN& update(const VecN& q, const VecN& dq, model::RobotData* at_q = nullptr);
   void set_passive(const VecN& q_passive);
   // Gravity part of the last update (n) [N m].
   const VecN& gravity_torque() const { return g_; }
   const model::RobotModel& robot() const { return *robot_; }
   model::RobotData& data() { return data_; }
+  // The robot's model data at q and the passive angles (real-time safe): at_q when it holds
+  // them (as for update()), else this compensation's own data, configured here unless update()
+  // (with gravity on) or an earlier call already did. For a law's frames and Jacobians.
+  model::RobotData& model_at(const VecN& q, model::RobotData* at_q = nullptr);
 
  private:
   const model::RobotModel* robot_ = nullptr;

@@ -39,6 +39,12 @@ struct ControlInput {
   VecN dq_r;      // reference velocity [rad/s] (n)
   VecN q_passive; // EMU passive wrist angles [rad] (3), else empty
   ExternalPoint elbow;  // the subject's elbow from an external sensor, when there is one
+  // The executive's controller-side model evaluated at this tick's q (set_configuration(), then
+  // gravity()), or null. A law may take g and frames from it instead of computing them again,
+  // when model::configured_at() confirms that it is the law's model at exactly q and the law's
+  // passive angles; it may use its scratch (frame_position, frame_jacobian) but never set
+  // another configuration on it.
+  model::RobotData* model_at_q = nullptr;
 };
 
 enum class ControlStatus { kOk, kNotActive, kNonFiniteInput };
