@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -158,7 +159,42 @@ HumerusAngles humerus_angles(const Eigen::Vector4d& q) {
   return h;
 }
 
+namespace {
+
+Vec3 gh_offset_of(const ShoulderRhythm& r, const Eigen::Vector4d& q);
+
+// gh_offset() is a pure function of the rhythm and q, and in one plant step the plant's girdle
+// and the subject's internal model of the same arm evaluate it at the same q on equal rhythms
+// (two objects, one content). The thread's last evaluation is kept and returned when q and the
+// rhythm are the same bit for bit: the same result, computed once.
+struct GhMemo {
+  bool valid = false;
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  ShoulderRhythm rhythm;
+  Vec3 out = Vec3::Zero();
+};
+// The rhythm is plain doubles, so that its bytes are its value.
+static_assert(sizeof(ShoulderRhythm) == (4 * 5 + 3 * 3 + 4 + 3 + 3) * sizeof(double));
+thread_local GhMemo gh_memo;
+
+}  // namespace
+
 Vec3 gh_offset(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
+  GhMemo& m = gh_memo;
+  if (m.valid && std::memcmp(m.q.data(), q.data(), sizeof(double) * 4) == 0 &&
+      std::memcmp(&m.rhythm, &r, sizeof(ShoulderRhythm)) == 0) {
+    return m.out;
+  }
+  m.out = gh_offset_of(r, q);
+  m.q = q;
+  m.rhythm = r;
+  m.valid = true;
+  return m.out;
+}
+
+namespace {
+
+Vec3 gh_offset_of(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
   const ShoulderRhythmParams& p = r.params;
   const HumerusAngles h = humerus_angles(q);
   const double hz = std::clamp(rad2deg(h.elevation), 0.0, p.max_elevation_deg);
@@ -172,6 +208,8 @@ Vec3 gh_offset(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
   const double hy = fade * std::clamp(plane, 0.0, 90.0);
   return gh_in_w(p, r.r_s, angles_unchecked(p, hz, hy)) - r.gh_rest;
 }
+
+}  // namespace
 
 Eigen::Matrix<double, 3, 4> gh_offset_jacobian(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
   constexpr double h = 1e-6;

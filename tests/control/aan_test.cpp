@@ -1,5 +1,8 @@
 // The assist-as-needed law and its error signals against hand-computed values (seed 000).
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -236,6 +239,46 @@ TEST_F(Fixture, UpdateAndOuterUpdateDoNotAllocate) {
   c.end_trial();
   c.begin_trial();
   EXPECT_EQ(scope.count(), 0);
+}
+
+// The executive hands the law its model at this tick's q (ControlInput::model_at_q): the torque
+// and the error signals are the same bits with it as without, and a model left at another q, or
+// without gravity computed, is not taken for this q.
+TEST_F(Fixture, LawIsBitIdenticalWithTheExecutivesModelAtQ) {
+  AanController plain(paper(AanStrategy::kEeb)), shared(paper(AanStrategy::kEeb));
+  plain.configure(robot);
+  shared.configure(robot);
+  model::RobotData exec = model::make_data(robot);
+  ControlInput in = input();
+  plain.activate(in);
+  shared.activate(in);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  VecN tau_a(4), tau_b(4);
+  for (int t = 0; t < 300; ++t) {
+    for (int i = 0; i < 4; ++i) {
+      in.q[i] = 0.5 + u(rng);
+      in.dq[i] = u(rng);
+      in.q_r[i] = 0.5 + u(rng);
+      in.dq_r[i] = u(rng);
+    }
+    ControlInput with = in;
+    with.model_at_q = &exec;
+    const int mode = t % 3;  // 0: at q with gravity; 1: at another q; 2: at q, no gravity yet
+    VecN at = in.q;
+    if (mode == 1) at[0] += 0.01;
+    model::set_configuration(robot, exec, at);
+    if (mode != 2) model::gravity(robot, exec);
+    plain.update(in, tau_a);
+    shared.update(with, tau_b);
+    const AanSample sa = plain.sample(in), sb = shared.sample(with);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(tau_a[i]), std::bit_cast<std::uint64_t>(tau_b[i])) << t;
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(sa.joint[i]), std::bit_cast<std::uint64_t>(sb.joint[i])) << t;
+    }
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(sa.ee), std::bit_cast<std::uint64_t>(sb.ee)) << t;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(sa.alpha), std::bit_cast<std::uint64_t>(sb.alpha)) << t;
+  }
 }
 
 }  // namespace

@@ -278,5 +278,40 @@ TEST(RobotModel, SiteIdThrowsForAnUnknownSite) {
   EXPECT_THROW(site_id(rm, "no_such_site"), std::invalid_argument);
 }
 
+// configured_at(): the data holds the model's kinematics at exactly q and the passive angles,
+// for that model only; one ulp, -0 for +0, another model or passive angles, or data never
+// configured say no. gravity_current() holds until the next configuration.
+TEST(RobotModel, ConfiguredAtNamesExactlyTheLastConfiguration) {
+  const SceneSpec spec = scene_for(ChainKind::kEmu);
+  const RobotModel rm = build_robot_model(ChainKind::kEmu, spec);
+  const RobotModel other = build_robot_model(ChainKind::kEmu, spec);
+  RobotData rd = make_data(rm);
+  VecN q(3), qp(3);
+  q << 0.2, 0.0, 0.9;
+  qp << 0.1, -0.2, 0.3;
+  EXPECT_FALSE(configured_at(rm, rd, rd.q, rd.qp));  // never configured
+  rd.qp = qp;
+  set_configuration(rm, rd, q);
+  EXPECT_TRUE(configured_at(rm, rd, q, qp));
+  EXPECT_FALSE(configured_at(other, rd, q, qp));
+  VecN q_ulp = q;
+  q_ulp[2] = std::nextafter(q[2], 1.0);
+  EXPECT_FALSE(configured_at(rm, rd, q_ulp, qp));
+  VecN q_neg = q;
+  q_neg[1] = -0.0;
+  EXPECT_FALSE(configured_at(rm, rd, q_neg, qp));
+  VecN qp2 = qp;
+  qp2[0] += 1e-9;
+  EXPECT_FALSE(configured_at(rm, rd, q, qp2));
+  rd.qp = qp2;  // set, not yet applied: the data still holds qp
+  EXPECT_TRUE(configured_at(rm, rd, q, qp));
+  EXPECT_FALSE(gravity_current(rd));
+  gravity(rm, rd);
+  EXPECT_TRUE(gravity_current(rd));
+  set_configuration(rm, rd, q);
+  EXPECT_FALSE(gravity_current(rd));
+  EXPECT_TRUE(configured_at(rm, rd, q, qp2));
+}
+
 }  // namespace
 }  // namespace armrehab::model

@@ -1,10 +1,13 @@
 #include "armrehab/model/shoulder_rhythm.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "armrehab/model/mjcf.hpp"
@@ -229,6 +232,66 @@ TEST(ShoulderRhythm, InternalArmModelPlacesTheGhCentreOnTheRhythm) {
     const Vec3 pb = frame_position(arm, d, arm.site_wrist);
     EXPECT_NEAR(((pa - pb) / 2e-6 - j.col(i)).norm(), 0, 1e-6) << i;
   }
+}
+
+// The same number to the bit (EXPECT_EQ on doubles would take -0 for +0).
+void expect_same_bits(const Vec3& a, const Vec3& b, const char* what) {
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(b[k]))
+        << what << " [" << k << "]: " << a[k] << " vs " << b[k];
+  }
+}
+
+// The rotations R_Y R_Z R_X as Eigen's general angle-axis formula gives them, which the rhythm
+// used before its rotations were written out: the shoulder's results must not have changed.
+Mat3 yzx_by_angle_axis(const Vec3& deg) {
+  const Mat3 ry = Eigen::AngleAxisd(deg2rad(deg[0]), Vec3::UnitY()).toRotationMatrix();
+  const Mat3 rz = Eigen::AngleAxisd(deg2rad(deg[1]), Vec3::UnitZ()).toRotationMatrix();
+  const Mat3 rx = Eigen::AngleAxisd(deg2rad(deg[2]), Vec3::UnitX()).toRotationMatrix();
+  return ry * rz * rx;
+}
+
+TEST(ShoulderRhythm, GirdleChainEqualsTheAngleAxisComputationBitForBit) {
+  const ShoulderRhythmParams p;
+  const ShoulderRhythm r = make_shoulder_rhythm(p);
+  Mat3 w_from_d;
+  w_from_d << 0, 0, -1, -1, 0, 0, 0, 1, 0;
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> deg(-180, 180);
+  for (int trial = 0; trial < 2000; ++trial) {
+    GirdleAngles a;
+    a.clavicle_deg = Vec3(deg(rng), deg(rng), trial % 3 == 0 ? -0.0 : (trial % 3 == 1 ? 0.0 : deg(rng)));
+    a.scapula_deg = Vec3(deg(rng), trial % 5 == 0 ? 0.0 : deg(rng), deg(rng));
+    const Vec3 p_d = yzx_by_angle_axis(a.clavicle_deg) * Vec3(p.clavicle_length, 0, 0) +
+                     yzx_by_angle_axis(a.scapula_deg) * r.r_s;
+    expect_same_bits(gh_from_sc(p, a), w_from_d * p_d, "gh_from_sc");
+  }
+}
+
+// gh_offset() keeps the thread's last result: equal rhythms (two objects) at the same q give the
+// same bits, and another rhythm or a q 1e-7 rad away gets its own value, not the kept one.
+TEST(ShoulderRhythm, OffsetOfEqualRhythmsIsTheSameAndAnyOtherInputGetsItsOwn) {
+  ShoulderRhythmParams p;
+  const ShoulderRhythm r1 = make_shoulder_rhythm(p);
+  const ShoulderRhythm r2 = make_shoulder_rhythm(p);
+  p.clavicle_length = 0.16;
+  const ShoulderRhythm r3 = make_shoulder_rhythm(p);
+  const Eigen::Vector4d q(0.4, 0.7, 0.1, 1.0), q_far(1.0, 0.2, 0.0, 0.5);
+  Eigen::Vector4d q_near = q;
+  q_near[1] += 1e-7;
+  // Each reference is taken right after another input, so that it is computed afresh.
+  auto fresh = [&](const ShoulderRhythm& r, const Eigen::Vector4d& at) {
+    gh_offset(r, q_far);
+    return gh_offset(r, at);
+  };
+  const Vec3 a1 = fresh(r1, q), a3 = fresh(r3, q), a_near = fresh(r1, q_near);
+  EXPECT_GT((a3 - a1).norm(), 1e-4);  // the clavicle's length moves the GH centre
+  gh_offset(r1, q);
+  expect_same_bits(gh_offset(r2, q), a1, "an equal rhythm");
+  expect_same_bits(gh_offset(r3, q), a3, "another rhythm at the same q");
+  gh_offset(r1, q);
+  expect_same_bits(gh_offset(r1, q_near), a_near, "q 1e-7 rad away");
+  EXPECT_GT((a_near - a1).norm(), 0.0);
 }
 
 }  // namespace
