@@ -231,10 +231,18 @@ TEST_F(Fixture, UpdateAndOuterUpdateDoNotAllocate) {
   in.q_r[1] += 0.1;
   c.activate(in);
   VecN tau(4);
+  // Also with the executive's model at q, as the executive hands it over.
+  model::RobotData exec = model::make_data(robot);
+  model::set_configuration(robot, exec, in.q);
+  model::gravity(robot, exec);
+  ControlInput shared = in;
+  shared.model_at_q = &exec;
   armrehab::testing::AllocationScope scope;
   for (int t = 0; t < 1000; ++t) {
     c.update(in, tau);
     c.outer_update(in);
+    c.update(shared, tau);
+    c.outer_update(shared);
   }
   c.end_trial();
   c.begin_trial();
