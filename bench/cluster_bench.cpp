@@ -65,6 +65,8 @@ void BM_EncodeDecode(benchmark::State& state, const std::string& study) {
 }
 BENCHMARK_CAPTURE(BM_EncodeDecode, aan, std::string("aan"));
 BENCHMARK_CAPTURE(BM_EncodeDecode, transparency, std::string("transparency"));
+BENCHMARK_CAPTURE(BM_EncodeDecode, interaction, std::string("interaction"));
+BENCHMARK_CAPTURE(BM_EncodeDecode, arm_support, std::string("arm-support"));
 
 // Decode and commit, as rank 0 does for every trial; 40 trials per session as in the AAN study.
 void BM_CoordinatorIngest(benchmark::State& state, const std::string& study) {
@@ -97,6 +99,8 @@ void BM_CoordinatorIngest(benchmark::State& state, const std::string& study) {
 }
 BENCHMARK_CAPTURE(BM_CoordinatorIngest, aan, std::string("aan"))->UseRealTime()->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_CoordinatorIngest, transparency, std::string("transparency"))->UseRealTime()->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_CoordinatorIngest, interaction, std::string("interaction"))->UseRealTime()->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_CoordinatorIngest, arm_support, std::string("arm-support"))->UseRealTime()->MinTime(2.0);
 
 }  // namespace
 
