@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,9 +11,44 @@
 namespace armrehab::model {
 namespace {
 
-Mat3 rot_x(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
-Mat3 rot_y(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
-Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+// Rotations about the axes, entry for entry as Eigen::AngleAxisd(a, axis).toRotationMatrix()
+// computes them (its diagonal term on the axis, (1 - c) + c, is not always exactly 1, and its
+// zeros are +0), so that the shoulder's results do not depend on which one is called; without
+// the general axis's arithmetic, and without trigonometry for a zero angle (sin(+-0) = +-0,
+// cos(+-0) = 1 exactly).
+void sin_cos(double a, double& s, double& c) {
+  if (a == 0.0) {
+    s = a;
+    c = 1.0;
+  } else {
+    s = std::sin(a);
+    c = std::cos(a);
+  }
+}
+
+Mat3 rot_x(double a) {
+  double s, c;
+  sin_cos(a, s, c);
+  Mat3 r;
+  r << (1.0 - c) + c, 0.0, 0.0, 0.0, c, 0.0 - s, 0.0, 0.0 + s, c;
+  return r;
+}
+
+Mat3 rot_y(double a) {
+  double s, c;
+  sin_cos(a, s, c);
+  Mat3 r;
+  r << c, 0.0, 0.0 + s, 0.0, (1.0 - c) + c, 0.0, 0.0 - s, 0.0, c;
+  return r;
+}
+
+Mat3 rot_z(double a) {
+  double s, c;
+  sin_cos(a, s, c);
+  Mat3 r;
+  r << c, 0.0 - s, 0.0, 0.0 + s, c, 0.0, 0.0, 0.0, (1.0 - c) + c;
+  return r;
+}
 
 // R = R_Y(y) R_Z(z) R_X(x), angles in degrees, frame D.
 Mat3 yzx(const Vec3& deg) {
@@ -117,12 +153,48 @@ HumerusAngles humerus_angles(const Eigen::Vector4d& q) {
   HumerusAngles h;
   // atan2 rather than acos(-u_z): acos loses half the digits near the hanging arm, where the
   // girdle's fixed-point IK then cycled at 4e-10 m instead of converging.
-  h.elevation = std::atan2(std::hypot(u.x(), u.y()), -u.z());
-  h.plane = std::hypot(u.x(), u.y()) < 1e-12 ? 0.0 : std::atan2(u.x(), -u.y());
+  const double horizontal = std::hypot(u.x(), u.y());
+  h.elevation = std::atan2(horizontal, -u.z());
+  h.plane = horizontal < 1e-12 ? 0.0 : std::atan2(u.x(), -u.y());
   return h;
 }
 
+namespace {
+
+Vec3 gh_offset_of(const ShoulderRhythm& r, const Eigen::Vector4d& q);
+
+// gh_offset() is a pure function of the rhythm and q, and in one plant step the plant's girdle
+// and the subject's internal model of the same arm evaluate it at the same q on equal rhythms
+// (two objects, one content). The thread's last evaluation is kept and returned when q and the
+// rhythm are the same bit for bit: the same result, computed once.
+struct GhMemo {
+  bool valid = false;
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  ShoulderRhythm rhythm;
+  Vec3 out = Vec3::Zero();
+};
+// The rhythm is plain doubles, so that its bytes are its value.
+static_assert(sizeof(ShoulderRhythm) == (4 * 5 + 3 * 3 + 4 + 3 + 3) * sizeof(double));
+thread_local GhMemo gh_memo;
+
+}  // namespace
+
 Vec3 gh_offset(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
+  GhMemo& m = gh_memo;
+  if (m.valid && std::memcmp(m.q.data(), q.data(), sizeof(double) * 4) == 0 &&
+      std::memcmp(&m.rhythm, &r, sizeof(ShoulderRhythm)) == 0) {
+    return m.out;
+  }
+  m.out = gh_offset_of(r, q);
+  m.q = q;
+  m.rhythm = r;
+  m.valid = true;
+  return m.out;
+}
+
+namespace {
+
+Vec3 gh_offset_of(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
   const ShoulderRhythmParams& p = r.params;
   const HumerusAngles h = humerus_angles(q);
   const double hz = std::clamp(rad2deg(h.elevation), 0.0, p.max_elevation_deg);
@@ -136,6 +208,8 @@ Vec3 gh_offset(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
   const double hy = fade * std::clamp(plane, 0.0, 90.0);
   return gh_in_w(p, r.r_s, angles_unchecked(p, hz, hy)) - r.gh_rest;
 }
+
+}  // namespace
 
 Eigen::Matrix<double, 3, 4> gh_offset_jacobian(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
   constexpr double h = 1e-6;
