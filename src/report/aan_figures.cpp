@@ -2,6 +2,7 @@
 // and beta beside the paper's.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -377,40 +378,31 @@ void add_aan_figures(const store::StudyStore& st, ReportPage& page) {
                               mean_kp(by_joint, s, last > 0 ? last : 40), "N m/rad",
                               s == "EEB" ? "almost 0 (Fig. 3)" : ""});
   }
-  for (const char* metric : {"joint_error", "ee_error"}) {
+  // Per strategy, a metric's per-trial means averaged over the trials lo..hi, as headlines.
+  auto trial_mean_headlines = [&](const char* metric, int lo, int hi, const std::string& window, const std::string& unit) {
     const auto by = detail::metric_by_trial(st, metric);
     for (const std::string& s : strategies) {
       if (!by.count(s)) continue;
       double sum = 0;
       int n = 0;
       for (const auto& [k, m] : by.at(s)) {
-        if (k >= first && std::isfinite(m.mean)) {
+        if (k >= lo && k <= hi && std::isfinite(m.mean)) {
           sum += m.mean;
           ++n;
         }
       }
-      page.headlines.push_back({std::string(metric) + " in trials " + std::to_string(first) + "+, " + s,
-                                n ? sum / n : NAN, unit_of(st, metric, ""), ""});
+      page.headlines.push_back({std::string(metric) + " in trials " + window + ", " + s, n ? sum / n : NAN, unit, ""});
     }
+  };
+  for (const char* metric : {"joint_error", "ee_error"}) {
+    trial_mean_headlines(metric, first, std::numeric_limits<int>::max(), std::to_string(first) + "+",
+                         unit_of(st, metric, ""));
   }
 
   // The cuff forces while the gains adapt (the cohort table's window, issue 13): trials 1 to the
   // end of the first active phase. Stores written before the RMS was recorded have none.
   for (const char* metric : {"rms_cuff_force", "peak_cuff_force"}) {
-    const auto by = detail::metric_by_trial(st, metric);
-    for (const std::string& s : strategies) {
-      if (!by.count(s)) continue;
-      double sum = 0;
-      int n = 0;
-      for (const auto& [k, m] : by.at(s)) {
-        if (k <= end_active && std::isfinite(m.mean)) {
-          sum += m.mean;
-          ++n;
-        }
-      }
-      page.headlines.push_back({std::string(metric) + " in trials 1-" + std::to_string(end_active) + ", " + s,
-                                n ? sum / n : NAN, "N", ""});
-    }
+    trial_mean_headlines(metric, 1, end_active, "1-" + std::to_string(end_active), "N");
   }
 
   // The subject's contribution at the last trial (claim aan.8).

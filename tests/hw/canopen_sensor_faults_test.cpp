@@ -11,6 +11,7 @@
 
 #include "armrehab/control/joint_impedance.hpp"
 #include "armrehab/protocol/session.hpp"
+#include "stiff_law.hpp"
 
 namespace armrehab::hw {
 namespace {
@@ -29,17 +30,7 @@ SessionConfig able(const std::string& hardware, const std::string& fault, double
   return c;
 }
 
-// The stiff PD of tests/protocol/momentum_residual_test.cpp: kp 200 N m/rad, kd 5 N m s/rad.
-protocol::SessionParts stiff_law() {
-  protocol::SessionParts parts;
-  parts.controller = [](const model::RobotModel& robot) {
-    control::JointImpedanceParams jp = control::transparent_params(robot.n);
-    jp.kp = VecN::Constant(robot.n, 200.0);
-    jp.kd = VecN::Constant(robot.n, 5.0);
-    return std::make_unique<control::JointImpedanceController>(jp, "joint_impedance");
-  };
-  return parts;
-}
+using testing::stiff_law;
 
 const safety::SafetyEvent* first_trip(const protocol::SessionResult& r) {
   for (const auto& e : r.events) {

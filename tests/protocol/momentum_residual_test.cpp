@@ -11,6 +11,7 @@
 
 #include "armrehab/control/joint_impedance.hpp"
 #include "armrehab/protocol/session.hpp"
+#include "stiff_law.hpp"
 
 namespace armrehab::protocol {
 namespace {
@@ -83,16 +84,7 @@ double step_delay(double limit, double tau_ext, const SessionConfig& c) {
 // The ABLE under a stiff joint PD (200 N m/rad, the AAN study's initial gain; 5 N m s/rad) that
 // tracks the subject's swing: with the encoder of joint 1 frozen, the law commands a torque that
 // the frozen posture does not explain, and the residual reads it as an external torque.
-SessionParts stiff_law() {
-  SessionParts parts;
-  parts.controller = [](const model::RobotModel& robot) {
-    control::JointImpedanceParams jp = control::transparent_params(robot.n);
-    jp.kp = VecN::Constant(robot.n, 200.0);
-    jp.kd = VecN::Constant(robot.n, 5.0);
-    return std::make_unique<control::JointImpedanceController>(jp, "joint_impedance");
-  };
-  return parts;
-}
+using testing::stiff_law;
 
 // An external torque on the elbow while a stiff law holds the arm (a pinch): the robot does not
 // run away, so only the residual sees it. The robot alone allows no arm weight (limit n_i); the
