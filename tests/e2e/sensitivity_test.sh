@@ -53,23 +53,21 @@ fi
 expect_ok "study force-field --sensitivity, tiny" study force-field --config "$tmp/ff.yaml" --subjects 1 \
   --trials-scale 0.02 --sensitivity --db "$tmp/ff/ff.db" --json "$tmp/ff.json" --quiet
 cp "$tmp/ff.json" "$tmp/out"
-check_json "force-field: the configured row with claim ids of the study" '
+# The one configured row (rhythm_scale) with claim ids of the study.
+one_row='
 ids = {c["id"] for c in j["claims"]}
 rows = j["sensitivity"]
 assert [r["parameter"] for r in rows] == ["subject.rhythm_scale"], rows
 assert (rows[0]["low"], rows[0]["high"]) == (0.84, 1.12), rows
 assert set(rows[0]["claims_low"]) <= ids and set(rows[0]["claims_high"]) <= ids, (rows, ids)
+'
+check_json "force-field: the configured row with claim ids of the study" "$one_row"'
 assert j["shoulder"] == "rhythm"
 '
 expect_ok "study arm-support --sensitivity, tiny" study arm-support --config "$tmp/as.yaml" --subjects 1 \
   --sensitivity --db "$tmp/as/as.db" --json "$tmp/as.json" --quiet
 cp "$tmp/as.json" "$tmp/out"
-check_json "arm-support: the configured row with claim ids of the study" '
-ids = {c["id"] for c in j["claims"]}
-rows = j["sensitivity"]
-assert [r["parameter"] for r in rows] == ["subject.rhythm_scale"], rows
-assert (rows[0]["low"], rows[0]["high"]) == (0.84, 1.12), rows
-assert set(rows[0]["claims_low"]) <= ids and set(rows[0]["claims_high"]) <= ids, (rows, ids)
+check_json "arm-support: the configured row with claim ids of the study" "$one_row"'
 c = j["sensitivity_cohort"]
 assert c["subjects"] == 1 and set(c["claims_at_defaults"]) <= ids, c
 '
