@@ -39,24 +39,10 @@ trials: 3
 trial_duration: 0.5
 YAML
 
-# Every complete trial's identity and bits: job, index, times, metrics, each signal's bytes.
+# Every complete trial's identity and bits: job, index, times, metrics, each signal's bytes,
+# events; and the trials stored twice.
 digest() {
-  python3 - "$1" <<'PY'
-import hashlib, sqlite3, sys
-con = sqlite3.connect(sys.argv[1])
-rows = con.execute("""select s.job_key, t.idx, t.phase, t.t_start, t.t_end, t.metrics_json, t.id
-                      from trials t join sessions s on s.id = t.session_id
-                      where t.status = 'complete' order by 1, 2""").fetchall()
-h = hashlib.sha256()
-for job, idx, phase, t0, t1, metrics, tid in rows:
-    h.update(repr((job, idx, phase, t0.hex(), t1.hex(), metrics)).encode())
-    for ch, data in con.execute("select channel, data from signals where trial_id = ? order by channel", (tid,)):
-        h.update(ch.encode()); h.update(data)
-    for ev in con.execute("select t, from_state, to_state, cause, joint, value from events where trial_id = ? order by id", (tid,)):
-        h.update(repr(ev).encode())
-dup = con.execute("select count(*) from (select session_id, idx from trials group by 1, 2 having count(*) > 1)").fetchone()[0]
-print(len(rows), dup, h.hexdigest())
-PY
+  python3 "$(dirname "$0")/store_digest.py" "$1" --duplicates
 }
 
 "$cli" study interaction --config "$dir/small.yaml" --db "$dir/ref.db" --workers 2 --quiet

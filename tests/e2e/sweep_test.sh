@@ -34,21 +34,7 @@ sed 's/trial_duration: 0.5/trial_duration: 0.6/' "$dir/small.yaml" > "$dir/other
 
 # Every complete trial's identity and bits (job key with an optional prefix removed).
 digest() {  # digest DB [PREFIX]
-  "$py" - "$1" "${2:-}" <<'PY'
-import hashlib, sqlite3, sys
-con = sqlite3.connect(sys.argv[1]); prefix = sys.argv[2]
-rows = con.execute("""select s.job_key, t.idx, t.phase, t.t_start, t.t_end, t.metrics_json, t.id
-                      from trials t join sessions s on s.id = t.session_id
-                      where t.status = 'complete' and s.job_key like ? || '%' order by 1, 2""", (prefix,)).fetchall()
-h = hashlib.sha256()
-for job, idx, phase, t0, t1, metrics, tid in rows:
-    h.update(repr((job[len(prefix):], idx, phase, t0.hex(), t1.hex(), metrics)).encode())
-    for ch, data in con.execute("select channel, data from signals where trial_id = ? order by channel", (tid,)):
-        h.update(ch.encode()); h.update(data)
-    for ev in con.execute("select t, from_state, to_state, cause, joint, value from events where trial_id = ? order by id", (tid,)):
-        h.update(repr(ev).encode())
-print(len(rows), h.hexdigest())
-PY
+  "$py" "$(dirname "$0")/store_digest.py" "$1" "${2:-}"
 }
 # The summary JSON without what differs between runs (the store's path and the run's counts).
 same_summary() {  # same_summary A.json B.json

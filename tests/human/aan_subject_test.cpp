@@ -228,12 +228,16 @@ TEST_F(Fixture, ErrorIsTheShareOfTheTaskTorqueTheFeedbackSupplies) {
   }
 }
 
+// The default rates (Smith et al. 2006) under the given model.
+AdaptationParams with_model(AdaptationModel model) {
+  AdaptationParams p;
+  p.model = model;
+  return p;
+}
+
 TEST(AanFeedforward, WithZeroErrorTheScaleDecaysAsThePowersOfTheRetention) {
   // x(0) = 1 in the slow process (two_state) or the single state (one_state); e = 0 gives A^n.
-  AdaptationParams two;
-  two.model = AdaptationModel::kTwoState;
-  AdaptationParams one = two;
-  one.model = AdaptationModel::kOneState;
+  const AdaptationParams two = with_model(AdaptationModel::kTwoState), one = with_model(AdaptationModel::kOneState);
   AanFeedforward a(two), b(one);
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(a.scale()[i], 1.0);
@@ -254,10 +258,7 @@ TEST(AanFeedforward, WithZeroErrorTheScaleDecaysAsThePowersOfTheRetention) {
 TEST(AanFeedforward, ConstantErrorFollowsTheClosedFormPerJoint) {
   // e held at c: x_f(n) = B_f c (1 - A_f^n) / (1 - A_f), x_s(n) = A_s^n + B_s c (1 - A_s^n) / (1 - A_s);
   // one state: x(n) = A^n + B c (1 - A^n) / (1 - A). Each joint its own c.
-  AdaptationParams two;
-  two.model = AdaptationModel::kTwoState;
-  AdaptationParams one = two;
-  one.model = AdaptationModel::kOneState;
+  const AdaptationParams two = with_model(AdaptationModel::kTwoState), one = with_model(AdaptationModel::kOneState);
   AanFeedforward a(two), b(one);
   const sim::Vec4 c(0.3, -0.2, 0.05, 1.0);
   for (int n = 1; n <= 60; ++n) {

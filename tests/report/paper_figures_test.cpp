@@ -143,33 +143,41 @@ TEST(DefaultReport, AMetricConstantOverTheTrialsIsATableRowNotAPlot) {
 // phases active (1-3), relaxed (4-5), new_coordination (6), Kp per joint and the errors.
 double kp_of(int s, int c, int j, int k) { return 200 - 10 * k + 3 * s + 7 * c * j; }
 
-void build_aan_like(store::StudyStore& db) {
-  db.set_meta("study", "aan_comparison");
-  db.set_meta("metric_unit.kp1", "N m/rad");
-  const std::vector<std::string> strategies = {"EEB", "JBJ"};
+// Subjects S1 and S2, each with one session per condition holding trials 1..trials; fill(t, s, c,
+// k) sets trial k's phase and metrics for subject s and condition index c.
+template <typename Fill>
+void add_subject_sessions(store::StudyStore& db, const std::vector<std::string>& conditions, int trials, Fill fill) {
   for (int s = 0; s < 2; ++s) {
     store::SubjectRecord subject;
     subject.name = "S" + std::to_string(s + 1);
     subject.parameters_json = "{}";
     const std::int64_t sid = db.ensure_subject(subject);
-    for (int c = 0; c < 2; ++c) {
+    for (int c = 0; c < static_cast<int>(conditions.size()); ++c) {
       store::SessionRecord session;
       session.subject_id = sid;
-      session.job_key = subject.name + "/" + strategies[c];
-      session.condition = strategies[c];
+      session.job_key = subject.name + "/" + conditions[c];
+      session.condition = conditions[c];
       const std::int64_t id = db.ensure_session(session);
-      for (int k = 1; k <= 6; ++k) {
+      for (int k = 1; k <= trials; ++k) {
         store::TrialRecord t;
         t.session_id = id;
         t.index = k;
-        t.phase = k <= 3 ? "active" : k <= 5 ? "relaxed" : "new_coordination";
-        for (int j = 1; j <= 4; ++j) t.metrics["kp" + std::to_string(j)] = kp_of(s, c, j, k);
-        t.metrics["joint_error"] = 10 + k + s + c;
-        t.metrics["ee_error"] = 1 + 0.1 * k;
+        fill(t, s, c, k);
         db.commit_trial(t);
       }
     }
   }
+}
+
+void build_aan_like(store::StudyStore& db) {
+  db.set_meta("study", "aan_comparison");
+  db.set_meta("metric_unit.kp1", "N m/rad");
+  add_subject_sessions(db, {"EEB", "JBJ"}, 6, [](store::TrialRecord& t, int s, int c, int k) {
+    t.phase = k <= 3 ? "active" : k <= 5 ? "relaxed" : "new_coordination";
+    for (int j = 1; j <= 4; ++j) t.metrics["kp" + std::to_string(j)] = kp_of(s, c, j, k);
+    t.metrics["joint_error"] = 10 + k + s + c;
+    t.metrics["ee_error"] = 1 + 0.1 * k;
+  });
   db.replace_claims({{"aan.1", "Kp falls", "seed 000, Fig. 3", "EEB 170", true}});
 }
 
@@ -229,29 +237,12 @@ TEST(StudyFigures, AanSlackingFigureIsTheContributionOverTrialsAndItsChangePerCo
   TempDir dir;
   store::StudyStore db(dir / "aan.db");
   db.set_meta("study", "aan_comparison");
-  const std::vector<std::string> conditions = {"FIXED_PD", "EEB"};  // stored out of the report's order
-  for (int s = 0; s < 2; ++s) {
-    store::SubjectRecord subject;
-    subject.name = "S" + std::to_string(s + 1);
-    subject.parameters_json = "{}";
-    const std::int64_t sid = db.ensure_subject(subject);
-    for (int c = 0; c < 2; ++c) {
-      store::SessionRecord session;
-      session.subject_id = sid;
-      session.job_key = subject.name + "/" + conditions[c];
-      session.condition = conditions[c];
-      const std::int64_t id = db.ensure_session(session);
-      for (int k = 1; k <= 40; ++k) {
-        store::TrialRecord t;
-        t.session_id = id;
-        t.index = k;
-        t.phase = k >= 36 ? "new_coordination" : k >= 26 && k <= 30 ? "relaxed" : "active";
-        t.metrics["contribution"] = contribution_of(s, c == 0 ? 1 : 0, k);
-        t.metrics["kp1"] = 200;
-        db.commit_trial(t);
-      }
-    }
-  }
+  // Stored out of the report's order.
+  add_subject_sessions(db, {"FIXED_PD", "EEB"}, 40, [](store::TrialRecord& t, int s, int c, int k) {
+    t.phase = k >= 36 ? "new_coordination" : k >= 26 && k <= 30 ? "relaxed" : "active";
+    t.metrics["contribution"] = contribution_of(s, c == 0 ? 1 : 0, k);
+    t.metrics["kp1"] = 200;
+  });
   const ReportPage page = study_report(db);
   const PanelFigure* f = nullptr;
   for (const PanelFigure& x : page.paper_figures) {
