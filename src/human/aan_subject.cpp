@@ -46,8 +46,7 @@ sim::Vec4 AanSubject::torque(const sim::PlantOutput& out) {
   intended_.sample(out.t - p_.delay, qi_, dqi_);
   // Own-arm gravity support at the current posture (feed-forward from the internal model).
   q_ = out.q_arm;
-  model::set_configuration(arm_, data_, q_);
-  const VecN& g = model::gravity(arm_, data_);
+  const VecN& g = model::gravity_at(arm_, data_, q_);
   // tau_0 = e x o g + feedback; x = 1 leaves e g as it is (the subject without adaptation).
   sim::Vec4 tau0;
   double ff2 = 0, g2 = 0;

@@ -28,8 +28,7 @@ sim::Vec4 PostureSubject::torque(const sim::PlantOutput& out) {
   dqt[p_.joint] = p_.amplitude * w * std::cos(w * out.t);
   // Own-arm gravity support from the internal model, then the postural impedance.
   q_ = out.q_arm;
-  model::set_configuration(arm_, data_, q_);
-  const VecN& g = model::gravity(arm_, data_);
+  const VecN& g = model::gravity_at(arm_, data_, q_);
   sim::Vec4 tau;
   for (int i = 0; i < 4; ++i) {
     tau[i] = p_.effort * g[i] + p_.stiffness * (qt[i] - out.q_arm[i]) +

@@ -119,6 +119,14 @@ RobotModel build_robot_model(ChainKind kind, const SceneSpec& spec, const ModelE
     r.site_wrist = r.site_ee;
   }
   apply_errors(m, errors);
+  bool tree_of_hinges_and_slides = true;
+  for (int j = 0; j < m->njnt; ++j) {
+    tree_of_hinges_and_slides &= m->jnt_type[j] == mjJNT_HINGE || m->jnt_type[j] == mjJNT_SLIDE;
+  }
+  if (tree_of_hinges_and_slides) {
+    r.body_rot.assign(9 * m->nbody, 0.0);
+    for (int b = 0; b < m->nbody; ++b) mju_quat2Mat(r.body_rot.data() + 9 * b, m->body_quat + 4 * b);
+  }
   // Recompute the constants that derive from the (possibly perturbed) masses.
   MjDataPtr scratch(mj_makeData(m));
   mj_setConst(m, scratch.get());
@@ -138,6 +146,8 @@ RobotData make_data(const RobotModel& model) {
   d.jac_buf.assign(3 * m->nv, 0.0);
   d.vec_buf.assign(m->nv, 0.0);
   d.mass_buf.assign(m->nv * m->nv, 0.0);
+  d.body_buf.assign(4 * m->nbody, 0.0);
+  d.fk_buf.assign(15 * m->nbody + 6 * m->njnt + m->nq, 0.0);
   d.of = m;
   d.qp_set = VecN::Zero(model.n_passive);
   return d;
@@ -166,10 +176,9 @@ void write_qpos(const RobotModel& model, RobotData& data) {
     const Vec3 gh = gh_offset(model.rhythm, Eigen::Vector4d(data.q.head<4>()));
     for (int k = 0; k < 3; ++k) d->qpos[model.girdle_dof[k]] = gh[k];
   }
-  // Positions and inertias. The velocity stage is not needed: qvel stays zero, so the cvel and
-  // cdof_dot that mj_rne reads keep the zeros mj_makeData gave them.
+  // Positions; the com-based stage on first use (ensure_com()).
   mj_kinematics(m, d);
-  mj_comPos(m, d);
+  data.com_current = false;
   data.qp_set = data.qp;
   ++data.configurations;
 }
@@ -197,9 +206,16 @@ const Vec3& frame_position(const RobotModel& model, RobotData& data, int site) {
   return data.p;
 }
 
+void ensure_com(const RobotModel& model, RobotData& data) {
+  if (data.com_current) return;
+  mj_comPos(model.mj.get(), data.mj.get());
+  data.com_current = true;
+}
+
 const Mat3N& frame_jacobian(const RobotModel& model, RobotData& data, int site) {
   const mjModel* m = model.mj.get();
   const int nv = m->nv;
+  ensure_com(model, data);
   mj_jacSite(m, data.mj.get(), data.jac_buf.data(), nullptr, site);
   // J = J_mj T
   for (int r = 0; r < 3; ++r) {
@@ -219,22 +235,170 @@ const Mat3N& frame_jacobian(const RobotModel& model, RobotData& data, int site) 
   return data.J;
 }
 
-const VecN& gravity(const RobotModel& model, RobotData& data) {
+namespace {
+
+// g_mj by MuJoCo's RNE at zero velocity and acceleration. mj_rne reads cvel and cdof_dot, which
+// code may have left non-zero (mj_comVel on the same data), so they are zeroed first.
+void gravity_by_rne(const RobotModel& model, RobotData& data) {
   const mjModel* m = model.mj.get();
-  // With zero velocity, the inverse dynamics at zero acceleration is the gravity torque.
-  mj_rne(m, data.mj.get(), 0, data.vec_buf.data());
+  mjData* d = data.mj.get();
+  ensure_com(model, data);
+  mju_zero(d->cvel, 6 * m->nbody);
+  mju_zero(d->cdof_dot, 6 * m->nv);
+  mj_rne(m, d, 0, data.vec_buf.data());
+}
+
+// g_mj from the subtrees' masses and centres (the header's formula), from the bodies' centres
+// xipos (3 x nbody) and the joints' anchors and axes (3 x njnt).
+void gravity_by_subtrees(const mjModel* m, const double* xipos, const double* xanchor, const double* xaxis,
+                         RobotData& data) {
+  double* s = data.body_buf.data();  // per body: mass, then mass x centre (3)
+  for (int b = 0; b < m->nbody; ++b) {
+    const double mb = m->body_mass[b];
+    s[4 * b] = mb;
+    for (int k = 0; k < 3; ++k) s[4 * b + 1 + k] = mb * xipos[3 * b + k];
+  }
+  // MuJoCo orders bodies so that a parent comes before its children.
+  for (int b = m->nbody - 1; b > 0; --b) {
+    const int p = m->body_parentid[b];
+    for (int k = 0; k < 4; ++k) s[4 * p + k] += s[4 * b + k];
+  }
+  const double* g0 = m->opt.gravity;
+  const bool off = (m->opt.disableflags & mjDSBL_GRAVITY) != 0;
+  for (int v = 0; v < m->nv; ++v) {
+    const int j = m->dof_jntid[v];
+    const double* sub = s + 4 * m->jnt_bodyid[j];
+    const double* a = xaxis + 3 * j;
+    double f[3];  // the subtree's weight (slide) or its moment about the anchor (hinge)
+    if (m->jnt_type[j] == mjJNT_SLIDE) {
+      for (int k = 0; k < 3; ++k) f[k] = sub[0] * g0[k];
+    } else {
+      const double* p = xanchor + 3 * j;
+      const double r[3] = {sub[1] - sub[0] * p[0], sub[2] - sub[0] * p[1], sub[3] - sub[0] * p[2]};
+      f[0] = r[1] * g0[2] - r[2] * g0[1];
+      f[1] = r[2] * g0[0] - r[0] * g0[2];
+      f[2] = r[0] * g0[1] - r[1] * g0[0];
+    }
+    data.vec_buf[v] = off ? 0.0 : -(a[0] * f[0] + a[1] * f[1] + a[2] * f[2]);
+  }
+}
+
+// y = R x, R row-major 3 x 3.
+inline void rotate(const double* R, const double* x, double* y) {
+  for (int i = 0; i < 3; ++i) y[i] = R[3 * i] * x[0] + R[3 * i + 1] * x[1] + R[3 * i + 2] * x[2];
+}
+// C = A B, 3 x 3 row-major; C may not alias A or B.
+inline void mul3(const double* A, const double* B, double* C) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+}
+
+// The bodies' centres and the joints' anchors and axes at qpos, by the body-tree recursion of
+// mj_kinematics: a body's frame is its parent's times its fixed offset, then each of its joints in
+// order (a slide moves it along the axis, a hinge turns it about the anchor). Hinges and slides only.
+void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* frames, double* xipos,
+                          double* xanchor, double* xaxis) {
+  const mjModel* m = model.mj.get();
+  // frames: per body, R (9) then x (3); the world is the identity at the origin.
+  double* w = frames;
+  for (int k = 0; k < 12; ++k) w[k] = (k == 0 || k == 4 || k == 8) ? 1.0 : 0.0;
+  for (int k = 0; k < 3; ++k) xipos[k] = 0.0;
+  for (int b = 1; b < m->nbody; ++b) {
+    const double* P = frames + 12 * m->body_parentid[b];
+    double* R = frames + 12 * b;
+    double* x = R + 9;
+    mul3(P, model.body_rot.data() + 9 * b, R);
+    rotate(P, m->body_pos + 3 * b, x);
+    for (int k = 0; k < 3; ++k) x[k] += P[9 + k];
+    for (int n = 0; n < m->body_jntnum[b]; ++n) {
+      const int j = m->body_jntadr[b] + n;
+      const double* a = m->jnt_axis + 3 * j;
+      const double* pj = m->jnt_pos + 3 * j;
+      double* anchor = xanchor + 3 * j;
+      double* axis = xaxis + 3 * j;
+      rotate(R, pj, anchor);
+      for (int k = 0; k < 3; ++k) anchor[k] += x[k];
+      rotate(R, a, axis);
+      const double t = qpos[m->jnt_qposadr[j]] - m->qpos0[m->jnt_qposadr[j]];
+      if (m->jnt_type[j] == mjJNT_SLIDE) {
+        for (int k = 0; k < 3; ++k) x[k] += axis[k] * t;
+        continue;
+      }
+      // R <- R Rot(a, t), Rot(a, t) = c I + s [a]x + (1 - c) a a' (Rodrigues).
+      const double s = std::sin(t), c = std::cos(t), u = 1.0 - c;
+      const double rot[9] = {c + u * a[0] * a[0],        u * a[0] * a[1] - s * a[2], u * a[0] * a[2] + s * a[1],
+                             u * a[1] * a[0] + s * a[2], c + u * a[1] * a[1],        u * a[1] * a[2] - s * a[0],
+                             u * a[2] * a[0] - s * a[1], u * a[2] * a[1] + s * a[0], c + u * a[2] * a[2]};
+      double turned[9];
+      mul3(R, rot, turned);
+      for (int k = 0; k < 9; ++k) R[k] = turned[k];
+      double arm[3];
+      rotate(R, pj, arm);
+      for (int k = 0; k < 3; ++k) x[k] = anchor[k] - arm[k];
+    }
+    rotate(R, m->body_ipos + 3 * b, xipos + 3 * b);
+    for (int k = 0; k < 3; ++k) xipos[3 * b + k] += x[k];
+  }
+}
+
+// g = T' g_mj.
+void project_gravity(const RobotModel& model, RobotData& data) {
+  const int nv = model.mj->nv;
   for (int i = 0; i < model.n; ++i) {
     double s = 0.0;
-    for (int v = 0; v < m->nv; ++v) s += model.T(v, i) * data.vec_buf[v];
+    for (int v = 0; v < nv; ++v) s += model.T(v, i) * data.vec_buf[v];
     data.g[i] = s;
   }
+}
+
+}  // namespace
+
+const VecN& gravity(const RobotModel& model, RobotData& data) {
+  const mjModel* m = model.mj.get();
+  if (!model.body_rot.empty()) {
+    const mjData* d = data.mj.get();
+    gravity_by_subtrees(m, d->xipos, d->xanchor, d->xaxis, data);
+  } else {
+    gravity_by_rne(model, data);
+  }
+  project_gravity(model, data);
   data.gravity_of = data.configurations;
+  return data.g;
+}
+
+const VecN& gravity_at(const RobotModel& model, RobotData& data, const VecN& q) {
+  if (model.body_rot.empty()) {
+    set_configuration(model, data, q);
+    return gravity(model, data);
+  }
+  const mjModel* m = model.mj.get();
+  double* frames = data.fk_buf.data();
+  double* xipos = frames + 12 * m->nbody;
+  double* xanchor = xipos + 3 * m->nbody;
+  double* xaxis = xanchor + 3 * m->njnt;
+  double* qpos = xaxis + 3 * m->njnt;
+  // qpos as write_qpos() sets it.
+  for (int v = 0; v < m->nv; ++v) {
+    double x = 0.0;
+    for (int i = 0; i < model.n; ++i) x += model.T(v, i) * q[i];
+    qpos[v] = x;
+  }
+  for (int k = 0; k < model.n_passive; ++k) qpos[model.passive_dof[k]] = data.qp[k];
+  if (model.has_girdle) {
+    const Vec3 gh = gh_offset(model.rhythm, Eigen::Vector4d(q.head<4>()));
+    for (int k = 0; k < 3; ++k) qpos[model.girdle_dof[k]] = gh[k];
+  }
+  kinematics_of_bodies(model, qpos, frames, xipos, xanchor, xaxis);
+  gravity_by_subtrees(m, xipos, xanchor, xaxis, data);
+  project_gravity(model, data);
+  data.gravity_of = -1;
   return data.g;
 }
 
 const MatN& mass_matrix(const RobotModel& model, RobotData& data) {
   const mjModel* m = model.mj.get();
   const int nv = m->nv;
+  ensure_com(model, data);
   mj_crb(m, data.mj.get());
   mj_fullM(m, data.mass_buf.data(), data.mj->qM);
   // M = T' M_mj T

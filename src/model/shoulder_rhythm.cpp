@@ -161,7 +161,162 @@ HumerusAngles humerus_angles(const Eigen::Vector4d& q) {
 
 namespace {
 
-Vec3 gh_offset_of(const ShoulderRhythm& r, const Eigen::Vector4d& q);
+// gh_offset() and its rate in one pass, by forward-mode differentiation: the code below runs on a
+// scalar S that is either a double or a Dual, a value v and its derivative d along a direction dq.
+// With S = Dual every value is computed by the same operations, in the same order, as with
+// S = double, so a Dual's value is the double result bit for bit and the derivative is exact
+// (to rounding), where a central difference loses half the digits.
+struct Dual {
+  double v = 0, d = 0;
+};
+inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
+inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
+inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
+inline Dual operator/(Dual a, Dual b) { return {a.v / b.v, (a.d * b.v - a.v * b.d) / (b.v * b.v)}; }
+inline Dual operator+(Dual a, double c) { return {a.v + c, a.d}; }
+inline Dual operator+(double c, Dual a) { return {c + a.v, a.d}; }
+inline Dual operator-(Dual a, double c) { return {a.v - c, a.d}; }
+inline Dual operator-(double c, Dual a) { return {c - a.v, -a.d}; }
+inline Dual operator*(Dual a, double c) { return {a.v * c, a.d * c}; }
+inline Dual operator*(double c, Dual a) { return {c * a.v, c * a.d}; }
+inline Dual operator/(Dual a, double c) { return {a.v / c, a.d / c}; }
+
+inline double val(double x) { return x; }
+inline double val(Dual x) { return x.v; }
+inline double der(double) { return 0.0; }
+inline double der(Dual x) { return x.d; }
+inline double make(double, double v, double) { return v; }
+inline Dual make(Dual, double v, double d) { return {v, d}; }
+
+template <class S>
+void sin_cos_t(const S& a, S& s, S& c) {
+  if (val(a) == 0.0) {
+    s = a;  // sin(+-0) = +-0; d sin = cos(0) da
+    c = make(a, 1.0, 0.0);
+  } else {
+    const double sv = std::sin(val(a)), cv = std::cos(val(a));
+    s = make(a, sv, cv * der(a));
+    c = make(a, cv, -sv * der(a));
+  }
+}
+template <class S>
+S atan2_t(const S& y, const S& x) {
+  const double r2 = val(x) * val(x) + val(y) * val(y);
+  return make(y, std::atan2(val(y), val(x)), r2 > 0 ? (val(x) * der(y) - val(y) * der(x)) / r2 : 0.0);
+}
+template <class S>
+S hypot_t(const S& x, const S& y) {
+  const double h = std::hypot(val(x), val(y));
+  return make(x, h, h > 0 ? (val(x) * der(x) + val(y) * der(y)) / h : 0.0);
+}
+// std::clamp's value; a held value has no derivative.
+template <class S>
+S clamp_t(const S& x, double lo, double hi) {
+  if (val(x) < lo) return make(x, lo, 0.0);
+  if (hi < val(x)) return make(x, hi, 0.0);
+  return x;
+}
+
+template <class S>
+using M3 = std::array<S, 9>;  // row-major
+template <class S>
+using V3 = std::array<S, 3>;
+
+// A 3 x 3 times 3 x 3 and times 3 with Eigen's order of the sums for fixed 3 x 3 doubles (rows 0
+// and 1 as (x0 + x1) + x2, row 2 as x0 + (x1 + x2)), so that the double results are those the
+// Eigen expressions gave (ShoulderRhythm.OffsetEqualsTheEigenComputationBitForBit).
+template <class S>
+S sum3(int row, const S& x0, const S& x1, const S& x2) {
+  return row < 2 ? (x0 + x1) + x2 : x0 + (x1 + x2);
+}
+template <class S>
+M3<S> mul(const M3<S>& a, const M3<S>& b) {
+  M3<S> c;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) c[3 * i + j] = sum3(i, a[3 * i] * b[j], a[3 * i + 1] * b[3 + j], a[3 * i + 2] * b[6 + j]);
+  return c;
+}
+template <class S, class T>
+V3<S> mul(const M3<S>& a, const V3<T>& v) {
+  V3<S> w;
+  for (int i = 0; i < 3; ++i) w[i] = sum3<S>(i, a[3 * i] * v[0], a[3 * i + 1] * v[1], a[3 * i + 2] * v[2]);
+  return w;
+}
+
+// The rotations of rot_x(), rot_y(), rot_z() above, entry for entry.
+template <class S>
+M3<S> rot_x_t(const S& a) {
+  S s, c;
+  sin_cos_t(a, s, c);
+  const S z = make(a, 0.0, 0.0);
+  return {(1.0 - c) + c, z, z, z, c, 0.0 - s, z, 0.0 + s, c};
+}
+template <class S>
+M3<S> rot_y_t(const S& a) {
+  S s, c;
+  sin_cos_t(a, s, c);
+  const S z = make(a, 0.0, 0.0);
+  return {c, z, 0.0 + s, z, (1.0 - c) + c, z, 0.0 - s, z, c};
+}
+template <class S>
+M3<S> rot_z_t(const S& a) {
+  S s, c;
+  sin_cos_t(a, s, c);
+  const S z = make(a, 0.0, 0.0);
+  return {c, 0.0 - s, z, 0.0 + s, c, z, z, z, (1.0 - c) + c};
+}
+template <class S>
+S deg2rad_t(const S& d) {
+  return d * kPi / 180.0;
+}
+template <class S>
+M3<S> yzx_t(const S& y, const S& z, const S& x) {
+  return mul(mul(rot_y_t(deg2rad_t(y)), rot_z_t(deg2rad_t(z))), rot_x_t(deg2rad_t(x)));
+}
+template <class S>
+S row_t(const RhythmRow& r, double scale, const S& hy, const S& hz, double rest) {
+  return r.constant + r.plane * hy + scale * r.elevation * hz + r.rest * rest;
+}
+
+// gh_offset() on S: q as values, with the direction dq as derivatives when S is a Dual.
+template <class S>
+V3<S> gh_offset_t(const ShoulderRhythm& r, const std::array<S, 4>& q) {
+  const ShoulderRhythmParams& p = r.params;
+  // humerus_angles()
+  S s1, c1, s2, c2;
+  sin_cos_t(q[0], s1, c1);
+  sin_cos_t(q[1], s2, c2);
+  const S ux = s2, uy = -1.0 * s1 * c2, uz = -1.0 * c1 * c2;
+  const S horizontal = hypot_t(ux, uy);
+  const S elevation = atan2_t(horizontal, -1.0 * uz);
+  const S plane_rad = val(horizontal) < 1e-12 ? make(q[0], 0.0, 0.0) : atan2_t(ux, -1.0 * uy);
+  // gh_offset_of()
+  const S hz = clamp_t(elevation * 180.0 / kPi, 0.0, p.max_elevation_deg);
+  const S s = clamp_t(hz / p.plane_fade_deg, 0.0, 1.0);
+  const S fade = s * s * (3 - 2 * s);
+  S plane = plane_rad * 180.0 / kPi;
+  if (val(plane) < -135.0) plane = plane + 360.0;
+  const S hy = fade * clamp_t(plane, 0.0, 90.0);
+  const double e = p.elevation_scale;
+  const S cy = row_t(p.clavicle_y, e, hy, hz, p.c0_deg[0]), cz = row_t(p.clavicle_z, e, hy, hz, p.c0_deg[1]);
+  const S sy = row_t(p.scapula_y, e, hy, hz, p.s0_deg[0]), sz = row_t(p.scapula_z, e, hy, hz, p.s0_deg[1]),
+          sx = row_t(p.scapula_x, e, hy, hz, p.s0_deg[2]);
+  // gh_in_w(): world_from_d() (R_C (L_c, 0, 0) + R_S r_S)
+  const V3<double> lc{p.clavicle_length, 0.0, 0.0}, rs{r.r_s[0], r.r_s[1], r.r_s[2]};
+  const V3<S> a = mul(yzx_t(cy, cz, make(q[0], 0.0, 0.0)), lc), b = mul(yzx_t(sy, sz, sx), rs);
+  const V3<S> p_d{a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+  const M3<double> w{0, 0, -1, -1, 0, 0, 0, 1, 0};
+  V3<S> out;
+  for (int i = 0; i < 3; ++i) {
+    out[i] = sum3<S>(i, w[3 * i] * p_d[0], w[3 * i + 1] * p_d[1], w[3 * i + 2] * p_d[2]) - r.gh_rest[i];
+  }
+  return out;
+}
+
+Vec3 gh_offset_of(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
+  const V3<double> o = gh_offset_t<double>(r, {q[0], q[1], q[2], q[3]});
+  return Vec3(o[0], o[1], o[2]);
+}
 
 // gh_offset() is a pure function of the rhythm and q, and in one plant step the plant's girdle
 // and the subject's internal model of the same arm evaluate it at the same q on equal rhythms
@@ -177,58 +332,58 @@ struct GhMemo {
 static_assert(sizeof(ShoulderRhythm) == (4 * 5 + 3 * 3 + 4 + 3 + 3) * sizeof(double));
 thread_local GhMemo gh_memo;
 
+bool memo_holds(const GhMemo& m, const ShoulderRhythm& r, const Eigen::Vector4d& q) {
+  return m.valid && std::memcmp(m.q.data(), q.data(), sizeof(double) * 4) == 0 &&
+         std::memcmp(&m.rhythm, &r, sizeof(ShoulderRhythm)) == 0;
+}
+
+void remember(GhMemo& m, const ShoulderRhythm& r, const Eigen::Vector4d& q, const Vec3& out) {
+  m.out = out;
+  m.q = q;
+  m.rhythm = r;
+  m.valid = true;
+}
+
+// The offset and its derivative along dq, one Dual pass.
+void offset_and_rate(const ShoulderRhythm& r, const Eigen::Vector4d& q, const Eigen::Vector4d& dq, Vec3& offset,
+                     Vec3& rate) {
+  const std::array<Dual, 4> qd{Dual{q[0], dq[0]}, Dual{q[1], dq[1]}, Dual{q[2], dq[2]}, Dual{q[3], dq[3]}};
+  const V3<Dual> o = gh_offset_t<Dual>(r, qd);
+  for (int k = 0; k < 3; ++k) {
+    offset[k] = o[k].v;
+    rate[k] = o[k].d;
+  }
+}
+
 }  // namespace
 
 Vec3 gh_offset(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
   GhMemo& m = gh_memo;
-  if (m.valid && std::memcmp(m.q.data(), q.data(), sizeof(double) * 4) == 0 &&
-      std::memcmp(&m.rhythm, &r, sizeof(ShoulderRhythm)) == 0) {
-    return m.out;
-  }
-  m.out = gh_offset_of(r, q);
-  m.q = q;
-  m.rhythm = r;
-  m.valid = true;
+  if (!memo_holds(m, r, q)) remember(m, r, q, gh_offset_of(r, q));
   return m.out;
 }
 
-namespace {
-
-Vec3 gh_offset_of(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
-  const ShoulderRhythmParams& p = r.params;
-  const HumerusAngles h = humerus_angles(q);
-  const double hz = std::clamp(rad2deg(h.elevation), 0.0, p.max_elevation_deg);
-  // Plane terms faded in with the elevation (C1 smoothstep), the plane held in [0, 90] deg at the
-  // nearer end on the circle: continuous across +-180 deg (the arm across the body), which a
-  // clamp of atan2's (-180, 180] is not; the one jump left is at -135 deg, behind and across.
-  const double s = std::clamp(hz / p.plane_fade_deg, 0.0, 1.0);
-  const double fade = s * s * (3 - 2 * s);
-  double plane = rad2deg(h.plane);
-  if (plane < -135.0) plane += 360.0;
-  const double hy = fade * std::clamp(plane, 0.0, 90.0);
-  return gh_in_w(p, r.r_s, angles_unchecked(p, hz, hy)) - r.gh_rest;
-}
-
-}  // namespace
-
 Eigen::Matrix<double, 3, 4> gh_offset_jacobian(const ShoulderRhythm& r, const Eigen::Vector4d& q) {
-  constexpr double h = 1e-6;
   Eigen::Matrix<double, 3, 4> j = Eigen::Matrix<double, 3, 4>::Zero();
+  Vec3 offset, col;
   for (int i = 0; i < 2; ++i) {
-    Eigen::Vector4d a = q, b = q;
-    a[i] += h;
-    b[i] -= h;
-    j.col(i) = (gh_offset(r, a) - gh_offset(r, b)) / (2 * h);
+    offset_and_rate(r, q, Eigen::Vector4d::Unit(i), offset, col);
+    j.col(i) = col;
   }
   return j;
 }
 
 Vec3 gh_offset_rate(const ShoulderRhythm& r, const Eigen::Vector4d& q, const Eigen::Vector4d& dq) {
-  // Central difference along dq, scaled so that the step is about 1e-6 rad.
-  const double n = dq.head<2>().norm();
-  if (!(n > 1e-12)) return Vec3::Zero();
-  const double h = 1e-6 / n;
-  return (gh_offset(r, q + h * dq) - gh_offset(r, q - h * dq)) / (2 * h);
+  Vec3 offset, rate;
+  gh_offset_and_rate(r, q, dq, offset, rate);
+  return rate;
+}
+
+void gh_offset_and_rate(const ShoulderRhythm& r, const Eigen::Vector4d& q, const Eigen::Vector4d& dq, Vec3& offset,
+                        Vec3& rate) {
+  offset_and_rate(r, q, dq, offset, rate);
+  GhMemo& m = gh_memo;
+  if (!memo_holds(m, r, q)) remember(m, r, q, offset);
 }
 
 std::optional<Vec4> chain_ik(const ChainGeometry& g, const ShoulderRhythm& r, const Vec3& p, double phi) {

@@ -50,6 +50,7 @@ void MomentumObserver::evaluate(const VecN& q, const VecN& dq, const VecN& q_pas
     for (int i = 0; i < n; ++i) x += R.T(v, i) * dq[i];
     d->qvel[v] = x;
   }
+  model::ensure_com(R, data_);
   mj_comVel(m, d);
   mj_rne(m, d, 0, data_.vec_buf.data());
   for (int i = 0; i < n; ++i) {

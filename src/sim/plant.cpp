@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -258,14 +259,28 @@ void Plant::apply_girdle() {
     q[k] = d->qpos[arm_qadr_[k]];
     dq[k] = d->qvel[arm_qadr_[k]];
   }
-  // f_gh = c_gh + K_g (d(q) - x_gh) + D_g (J_d dq - dx_gh)
-  const Vec3 target = model::gh_offset(rhythm_, q);
-  const Vec3 rate = model::gh_offset_rate(rhythm_, q, dq);
+  // f_gh = c_gh + K_g (d(q) - x_gh) + D_g (J_d dq - dx_gh), d and J_d dq as sensed when the state
+  // is the one sense() read (it is, unless a caller wrote the state since).
+  if (std::memcmp(q.data(), girdle_q_.data(), sizeof(q)) != 0 ||
+      std::memcmp(dq.data(), girdle_dq_.data(), sizeof(dq)) != 0) {
+    sense_girdle();
+  }
+  const Vec3& target = girdle_target_;
+  const Vec3& rate = girdle_rate_;
   const double kg = config_.scene.girdle_stiffness, dg = config_.scene.girdle_damping;
   for (int k = 0; k < 3; ++k) {
     const int a = girdle_adr_[k];
     d->qfrc_applied[a] += d->qfrc_bias[a] + kg * (target[k] - d->qpos[a]) + dg * (rate[k] - d->qvel[a]);
   }
+}
+
+void Plant::sense_girdle() {
+  const mjData* d = data_.get();
+  for (int k = 0; k < 4; ++k) {
+    girdle_q_[k] = d->qpos[arm_qadr_[k]];
+    girdle_dq_[k] = d->qvel[arm_qadr_[k]];
+  }
+  model::gh_offset_and_rate(rhythm_, girdle_q_, girdle_dq_, girdle_target_, girdle_rate_);
 }
 
 void Plant::set_external_torque(const VecN& tau_ext) {
@@ -367,6 +382,7 @@ void Plant::sense(bool reset_filters) {
       out_.dq_arm[k] = d->qvel[arm_qadr_[k]];
     }
   }
+  if (has_girdle_) sense_girdle();
   if (reset_filters) {
     if (site_ee_ >= 0) out_.p_ee = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_ee_);
     if (site_wrist_ >= 0) out_.p_wrist = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_wrist_);

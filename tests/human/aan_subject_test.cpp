@@ -26,9 +26,10 @@ struct Fixture : ::testing::Test {
     return out;
   }
   VecN gravity_at(double q) {
+    // The internal model's gravity as the subject computes it (model::gravity_at, checked against
+    // MuJoCo's RNE in the model tests).
     model::RobotData d = model::make_data(arm);
-    model::set_configuration(arm, d, VecN::Constant(4, q));
-    return model::gravity(arm, d);
+    return model::gravity_at(arm, d, VecN::Constant(4, q));
   }
 };
 

@@ -1,6 +1,7 @@
 #include "armrehab/model/robot_model.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -136,6 +137,72 @@ TEST_P(RobotModelChain, GravityEqualsTheGradientOfPotentialEnergy) {
       EXPECT_NEAR(g[c], dv, 1e-6) << "trial " << trial << " column " << c;
     }
   }
+}
+
+// gravity() sums the subtrees' masses and centres; MuJoCo's RNE at rest on a fresh mjData of the
+// same model (mj_kinematics, mj_comPos, mj_rne with qvel = 0) is the reference, to rounding. The
+// same data then serves a Jacobian and MuJoCo's com-based functions after ensure_com(), as on a
+// fresh data, to the bit. Run on each chain and on the arm with the girdle's slides.
+void expect_gravity_is_the_rne(const RobotModel& rm, RobotData& rd, std::uint64_t seed) {
+  const mjModel* m = rm.mj.get();
+  MjDataPtr ref(mj_makeData(m));
+  std::vector<double> rne(m->nv), jac(3 * m->nv);
+  std::mt19937_64 rng(seed);
+  for (int trial = 0; trial < 50; ++trial) {
+    random_passive(rm, rd, rng);
+    const VecN q = random_q(rm, rng);
+    set_configuration(rm, rd, q);
+    const VecN g = gravity(rm, rd);
+    mju_copy(ref->qpos, rd.mj->qpos, m->nq);
+    mju_zero(ref->qvel, m->nv);
+    mj_kinematics(m, ref.get());
+    mj_comPos(m, ref.get());
+    mj_rne(m, ref.get(), 0, rne.data());
+    for (int i = 0; i < rm.n; ++i) {
+      double e = 0;
+      for (int v = 0; v < m->nv; ++v) e += rm.T(v, i) * rne[v];
+      EXPECT_NEAR(g[i], e, 1e-12 * (1 + std::abs(e))) << "trial " << trial << " column " << i;
+    }
+    // The com-based stage on demand: the Jacobian is the fresh data's.
+    const Mat3N J = frame_jacobian(rm, rd, rm.site_ee);
+    mj_jacSite(m, ref.get(), jac.data(), nullptr, rm.site_ee);
+    for (int i = 0; i < rm.n && !rm.has_girdle; ++i) {
+      for (int r = 0; r < 3; ++r) {
+        double e = 0;
+        for (int v = 0; v < m->nv; ++v) e += jac[r * m->nv + v] * rm.T(v, i);
+        EXPECT_EQ(J(r, i), e) << "trial " << trial;
+      }
+    }
+    for (int k = 0; k < 10 * m->nbody; ++k) ASSERT_EQ(rd.mj->cinert[k], ref->cinert[k]);
+    // gravity_at() by the model's own kinematics: MuJoCo's RNE to rounding, data.mj untouched.
+    const VecN q2 = random_q(rm, rng);
+    const std::vector<double> qpos_before(rd.mj->qpos, rd.mj->qpos + m->nq);
+    const VecN g2 = gravity_at(rm, rd, q2);
+    EXPECT_FALSE(gravity_current(rd));
+    EXPECT_TRUE(configured_at(rm, rd, q, rd.qp));
+    EXPECT_EQ(std::vector<double>(rd.mj->qpos, rd.mj->qpos + m->nq), qpos_before);
+    set_configuration(rm, rd, q2);
+    mju_copy(ref->qpos, rd.mj->qpos, m->nq);
+    mj_kinematics(m, ref.get());
+    mj_comPos(m, ref.get());
+    mj_rne(m, ref.get(), 0, rne.data());
+    for (int i = 0; i < rm.n; ++i) {
+      double e = 0;
+      for (int v = 0; v < m->nv; ++v) e += rm.T(v, i) * rne[v];
+      EXPECT_NEAR(g2[i], e, 1e-12 * (1 + std::abs(e))) << "gravity_at, trial " << trial << " column " << i;
+    }
+  }
+}
+
+TEST_P(RobotModelChain, GravityEqualsMuJoCosRneAtRest) { expect_gravity_is_the_rne(rm_, rd_, 21); }
+
+TEST(RobotModel, GravityOfTheArmWithTheGirdleEqualsMuJoCosRneAtRest) {
+  SceneSpec spec = scene_for(ChainKind::kArm);
+  spec.shoulder = ShoulderModel::kRhythm;
+  const RobotModel rm = build_robot_model(ChainKind::kArm, spec);
+  ASSERT_TRUE(rm.has_girdle);
+  RobotData rd = make_data(rm);
+  expect_gravity_is_the_rne(rm, rd, 22);
 }
 
 TEST_P(RobotModelChain, GravityIsNotAllZeroAwayFromTheHangingPosture) {

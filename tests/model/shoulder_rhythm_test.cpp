@@ -1,5 +1,6 @@
 #include "armrehab/model/shoulder_rhythm.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -292,6 +293,63 @@ TEST(ShoulderRhythm, OffsetOfEqualRhythmsIsTheSameAndAnyOtherInputGetsItsOwn) {
   gh_offset(r1, q);
   expect_same_bits(gh_offset(r1, q_near), a_near, "q 1e-7 rad away");
   EXPECT_GT((a_near - a1).norm(), 0.0);
+}
+
+// gh_offset() runs on its own small matrices (so that the same code gives the exact rate, on dual
+// numbers); its values are those of the Eigen computation gh_displacement() does, to the bit, with
+// the fade and the plane's hold applied as gh_offset() documents them. Random postures, the plane
+// faded (elevation under 30 deg) and full, the hanging arm and -0 among them.
+TEST(ShoulderRhythm, OffsetEqualsTheEigenComputationBitForBit) {
+  const ShoulderRhythmParams p;
+  const ShoulderRhythm r = make_shoulder_rhythm(p);
+  std::mt19937_64 rng(47);
+  std::uniform_real_distribution<double> angle(-1.6, 1.6);
+  int checked = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    Eigen::Vector4d q(angle(rng), angle(rng), angle(rng), angle(rng));
+    if (trial % 7 == 0) q[0] = q[1] = 0.0;
+    if (trial % 11 == 0) q[1] = -0.0;
+    const HumerusAngles h = humerus_angles(q);
+    const double hz = std::clamp(rad2deg(h.elevation), 0.0, p.max_elevation_deg);
+    double plane = rad2deg(h.plane);
+    if (plane < -135.0) plane += 360.0;
+    const double s = std::clamp(hz / p.plane_fade_deg, 0.0, 1.0);
+    const double hy = s * s * (3 - 2 * s) * std::clamp(plane, 0.0, 90.0);
+    expect_same_bits(gh_offset(r, q), gh_displacement(p, hz, hy), "gh_offset");
+    Vec3 offset, rate;
+    gh_offset_and_rate(r, q, Eigen::Vector4d(0.3, -0.7, 0.2, 0.1), offset, rate);
+    expect_same_bits(offset, gh_offset(r, q), "gh_offset_and_rate's offset");
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4000);
+}
+
+// The rate by dual numbers against a central difference with a step where its truncation and
+// rounding errors balance (about 1e-9 m/s here), on random postures and velocities away from the
+// clamps' kinks; and the Jacobian's columns are the rates along the unit directions.
+TEST(ShoulderRhythm, RateEqualsTheCentralDifferenceOnRandomPostures) {
+  const ShoulderRhythm r = make_shoulder_rhythm({});
+  std::mt19937_64 rng(53);
+  std::uniform_real_distribution<double> angle(-1.4, 1.4), speed(-3, 3);
+  double worst = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    const Eigen::Vector4d q(angle(rng), angle(rng), angle(rng), angle(rng));
+    const double elevation = rad2deg(humerus_angles(q).elevation), plane = rad2deg(humerus_angles(q).plane);
+    if (elevation < 1 || std::abs(elevation - 30) < 1 || std::abs(plane) < 1 || std::abs(plane - 90) < 1 ||
+        std::abs(plane + 135) < 1) {
+      continue;  // within a degree of a kink of the fade or the plane's hold
+    }
+    const Eigen::Vector4d dq(speed(rng), speed(rng), speed(rng), speed(rng));
+    const double h = 1e-5;
+    const Vec3 fd = (gh_offset(r, q + h * dq) - gh_offset(r, q - h * dq)) / (2 * h);
+    const Vec3 rate = gh_offset_rate(r, q, dq);
+    worst = std::max(worst, (rate - fd).norm());
+    EXPECT_NEAR((rate - fd).norm(), 0, 1e-8) << trial;
+    const auto j = gh_offset_jacobian(r, q);
+    EXPECT_NEAR((j * dq - rate).norm(), 0, 1e-15 + 1e-12 * rate.norm()) << trial;
+    EXPECT_EQ(j.col(2).norm() + j.col(3).norm(), 0.0);
+  }
+  EXPECT_GT(worst, 0.0);
 }
 
 }  // namespace

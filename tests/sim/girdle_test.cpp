@@ -47,8 +47,9 @@ TEST(FixedShoulder, ReproducesTheModelBeforeTheGirdleBitForBit) {
   VecN q(4);
   q << 0.3, 0.5, 0.2, 0.8;
   model::set_configuration(m, d, q);
+  // MuJoCo's RNE gave these bits; gravity() now sums the subtrees (models.md), the same to rounding.
   const double g[4] = {1.9680355356775328, 6.3355403429645483, -0.77637059267052555, 2.4830301851541154};
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(model::gravity(m, d)[i], g[i]) << i;
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(model::gravity(m, d)[i], g[i], 1e-14 * 8) << i;
 }
 
 TEST(Girdle, PlantAndInternalModelPlaceTheGhCentreIdentically) {

@@ -55,6 +55,9 @@ struct RobotModel {
   bool has_girdle = false;         // the arm with `shoulder: rhythm`
   std::array<int, 3> girdle_dof{{-1, -1, -1}};  // MuJoCo dof of the GH slides x, y, z
   ShoulderRhythm rhythm;           // the rhythm the slides follow (has_girdle)
+  // For gravity_at(): each body's fixed rotation from its parent (row-major 3 x 3, MuJoCo's
+  // body_quat as a matrix), empty when a joint is neither a hinge nor a slide.
+  std::vector<double> body_rot;
 };
 
 // Per-model scratch and results; sized once by make_data(), never reallocated.
@@ -69,19 +72,24 @@ struct RobotData {
   std::vector<double> jac_buf;  // 3 x nv scratch
   std::vector<double> vec_buf;  // nv scratch
   std::vector<double> mass_buf;  // nv x nv scratch
+  std::vector<double> body_buf;  // 4 x nbody scratch: each subtree's mass and mass-weighted centre
+  std::vector<double> fk_buf;    // gravity_at() scratch: frames, centres, anchors, axes and qpos
   // What the positions and inertias in mj were computed from, so that a caller can reuse them
   // (configured_at()) instead of computing them again at the same configuration.
   const mjModel* of = nullptr;  // the MuJoCo model of the RobotModel make_data() sized this for
   VecN qp_set;             // the passive angles the last set_configuration() applied (n_passive)
   long configurations = 0;  // set_configuration() and set_passive() calls so far
   long gravity_of = -1;     // `configurations` when gravity() last wrote g
+  bool com_current = false;  // mj's com-based quantities (cinert, cdof) are those of its positions
 };
 
 // Compiles the chain from the scene's templates. The arm chain uses the scene's anthropometrics.
 RobotModel build_robot_model(ChainKind kind, const SceneSpec& spec, const ModelErrors& errors = {});
 RobotData make_data(const RobotModel& model);
 
-// Sets q (and the passive angles, if the model has any) and computes positions and inertias.
+// Sets q (and the passive angles, if the model has any) and computes the positions (MuJoCo's
+// kinematics). The com-based inertias and dof frames (mj_comPos) follow on first use, by
+// frame_jacobian(), mass_matrix() or ensure_com(): gravity() needs only the positions.
 void set_configuration(const RobotModel& model, RobotData& data, const VecN& q);
 void set_passive(const RobotModel& model, RobotData& data, const VecN& qp);
 
@@ -93,11 +101,25 @@ void set_passive(const RobotModel& model, RobotData& data, const VecN& qp);
 bool configured_at(const RobotModel& model, const RobotData& data, const VecN& q, const VecN& qp);
 inline bool gravity_current(const RobotData& data) { return data.gravity_of == data.configurations; }
 
+// Computes mj's com-based quantities (mj_comPos) for its positions unless they are current; code
+// that calls MuJoCo's com-based functions (mj_comVel, mj_rne, mj_jac*) on data.mj itself calls it first.
+void ensure_com(const RobotModel& model, RobotData& data);
+
 // After set_configuration(): a site's world position, its Jacobian d p / d q, the torque that
 // holds the chain against gravity, and the joint-space inertia. Each writes its field and returns it.
+// gravity() sums each subtree's mass and centre from the kinematics: for a hinge dof with axis a
+// at anchor p, g_mj = -a . ((c - m p) x g0) with m the subtree's mass and c its mass-weighted
+// centre, for a slide -a . (m g0); equal to MuJoCo's RNE at rest to rounding, in a tenth of its
+// work (models.md). A chain with a ball or free joint takes the RNE.
 const Vec3& frame_position(const RobotModel& model, RobotData& data, int site);
 const Mat3N& frame_jacobian(const RobotModel& model, RobotData& data, int site);
 const VecN& gravity(const RobotModel& model, RobotData& data);
+// g(q) without set_configuration(): the bodies' frames by the model's own kinematics, which
+// MuJoCo's mj_kinematics computes the same to rounding (quaternions there, rotation matrices
+// here) but for the geoms and sites too, then the sums of gravity(). For a caller that needs only
+// gravity, as a virtual subject's internal model at every plant step. data.mj and what
+// configured_at() reports are untouched; gravity_current() is false after it. Never allocates.
+const VecN& gravity_at(const RobotModel& model, RobotData& data, const VecN& q);
 const MatN& mass_matrix(const RobotModel& model, RobotData& data);
 
 // Site id by name; throws std::invalid_argument if the model has no such site.

@@ -102,10 +102,15 @@ HumerusAngles humerus_angles(const Eigen::Vector4d& q);
 // and held in [0, 90] deg, the elevation held in [0, max_elevation_deg]. Never throws, never
 // allocates (it runs in the plant step).
 Vec3 gh_offset(const ShoulderRhythm& r, const Eigen::Vector4d& q);
-// d gh_offset / d q [m/rad] (3 x 4), by central differences (columns 3 and 4 are zero).
+// d gh_offset / d q [m/rad] (3 x 4; columns 3 and 4 are zero). The derivatives are exact (forward-
+// mode differentiation of gh_offset's arithmetic), one-sided where a clamp holds, zero where it binds.
 Eigen::Matrix<double, 3, 4> gh_offset_jacobian(const ShoulderRhythm& r, const Eigen::Vector4d& q);
 // Rate of the GH offset along a joint velocity dq, (d gh_offset / d q) dq [m/s].
 Vec3 gh_offset_rate(const ShoulderRhythm& r, const Eigen::Vector4d& q, const Eigen::Vector4d& dq);
+// gh_offset(q) and gh_offset_rate(q, dq) in one pass, the offset equal to gh_offset()'s bit for bit.
+// Never throws, never allocates.
+void gh_offset_and_rate(const ShoulderRhythm& r, const Eigen::Vector4d& q, const Eigen::Vector4d& dq, Vec3& offset,
+                        Vec3& rate);
 
 // chain_ik() with the GH centre on the rhythm: joint angles q with gh_offset(q) + chain_tip(q) = p
 // (p from the GH centre at rest, W) and swivel phi about the moved centre. Fixed-point iteration

@@ -141,8 +141,14 @@ class Plant {
   int site_ee_ = -1, site_wrist_ = -1, site_elbow_ = -1, site_shoulder_ = -1, body_emu_mount_ = -1;
   bool has_girdle_ = false;
   std::array<int, 3> girdle_adr_{};         // qpos (= dof) address of the GH slides
+  // The girdle's target and rate at the state sense() last read (arm q, dq), for apply_girdle():
+  // computed once as the state is sensed, so that a subject's internal model evaluating the
+  // offset at the sensed posture finds it kept (model::gh_offset()).
+  Vec4 girdle_q_ = Vec4::Zero(), girdle_dq_ = Vec4::Zero();
+  Vec3 girdle_target_ = Vec3::Zero(), girdle_rate_ = Vec3::Zero();
   model::ShoulderRhythm rhythm_;
   void apply_girdle();
+  void sense_girdle();
   std::vector<Cuff> cuffs_;
   using RowJac = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>;
   using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
