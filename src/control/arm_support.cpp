@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -148,7 +149,12 @@ ControlStatus ArmSupport::update(const ControlInput& in, VecN& tau) {
   // The model at (q, q_passive), as the compensation has just used it.
   model::RobotData& d = comp_.model_at(in.q, in.model_at_q);
   const Vec3 W = model::frame_position(r, d, r.site_ee);
-  if (p_.shoulder_rhythm && in.elbow.valid && in.elbow.p.allFinite()) shoulder_ = shoulder_on_rhythm(rhythm_, p_.shoulder, in.elbow.p);
+  if (p_.shoulder_rhythm && in.elbow.valid && in.elbow.p.allFinite() &&
+      !(shoulder_solved_ && std::memcmp(shoulder_for_.data(), in.elbow.p.data(), sizeof(Vec3)) == 0)) {
+    shoulder_ = shoulder_on_rhythm(rhythm_, p_.shoulder, in.elbow.p);
+    shoulder_for_ = in.elbow.p;
+    shoulder_solved_ = true;
+  }
   const Vec3& S = shoulder_;
   const char* bad = nullptr;
   double value = 0, limit = 0;

@@ -117,11 +117,8 @@ GirdleAngles girdle_angles(const ShoulderRhythmParams& p, double elevation_deg, 
 
 namespace {
 
-// p_GH = R_C (L_c, 0, 0) + R_S r_S in D, returned in W.
-Vec3 gh_in_w(const ShoulderRhythmParams& p, const Vec3& r_s, const GirdleAngles& a) {
-  const Vec3 p_d = yzx(a.clavicle_deg) * Vec3(p.clavicle_length, 0, 0) + yzx(a.scapula_deg) * r_s;
-  return world_from_d() * p_d;
-}
+// p_GH = R_C (L_c, 0, 0) + R_S r_S in D, returned in W (defined with gh_offset()'s code below).
+Vec3 gh_in_w(const ShoulderRhythmParams& p, const Vec3& r_s, const GirdleAngles& a);
 
 }  // namespace
 
@@ -218,61 +215,47 @@ S clamp_t(const S& x, double lo, double hi) {
 }
 
 template <class S>
-using M3 = std::array<S, 9>;  // row-major
-template <class S>
 using V3 = std::array<S, 3>;
 
-// A 3 x 3 times 3 x 3 and times 3 with Eigen's order of the sums for fixed 3 x 3 doubles (rows 0
-// and 1 as (x0 + x1) + x2, row 2 as x0 + (x1 + x2)), so that the double results are those the
-// Eigen expressions gave (ShoulderRhythm.OffsetEqualsTheEigenComputationBitForBit).
-template <class S>
-S sum3(int row, const S& x0, const S& x1, const S& x2) {
-  return row < 2 ? (x0 + x1) + x2 : x0 + (x1 + x2);
-}
-template <class S>
-M3<S> mul(const M3<S>& a, const M3<S>& b) {
-  M3<S> c;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) c[3 * i + j] = sum3(i, a[3 * i] * b[j], a[3 * i + 1] * b[3 + j], a[3 * i + 2] * b[6 + j]);
-  return c;
-}
-template <class S, class T>
-V3<S> mul(const M3<S>& a, const V3<T>& v) {
-  V3<S> w;
-  for (int i = 0; i < 3; ++i) w[i] = sum3<S>(i, a[3 * i] * v[0], a[3 * i + 1] * v[1], a[3 * i + 2] * v[2]);
-  return w;
-}
-
-// The rotations of rot_x(), rot_y(), rot_z() above, entry for entry.
-template <class S>
-M3<S> rot_x_t(const S& a) {
-  S s, c;
-  sin_cos_t(a, s, c);
-  const S z = make(a, 0.0, 0.0);
-  return {(1.0 - c) + c, z, z, z, c, 0.0 - s, z, 0.0 + s, c};
-}
-template <class S>
-M3<S> rot_y_t(const S& a) {
-  S s, c;
-  sin_cos_t(a, s, c);
-  const S z = make(a, 0.0, 0.0);
-  return {c, z, 0.0 + s, z, (1.0 - c) + c, z, 0.0 - s, z, c};
-}
-template <class S>
-M3<S> rot_z_t(const S& a) {
-  S s, c;
-  sin_cos_t(a, s, c);
-  const S z = make(a, 0.0, 0.0);
-  return {c, 0.0 - s, z, 0.0 + s, c, z, z, z, (1.0 - c) + c};
-}
 template <class S>
 S deg2rad_t(const S& d) {
   return d * kPi / 180.0;
 }
 template <class S>
-M3<S> yzx_t(const S& y, const S& z, const S& x) {
-  return mul(mul(rot_y_t(deg2rad_t(y)), rot_z_t(deg2rad_t(z))), rot_x_t(deg2rad_t(x)));
+V3<S> lift(const S& like, const Vec3& v) {
+  return {make(like, v[0], 0.0), make(like, v[1], 0.0), make(like, v[2], 0.0)};
 }
+// R_X(a) v, R_Y(a) v and R_Z(a) v, a in degrees, each rotation applied to the vector (18 products
+// for R_Y R_Z R_X v, where building R_Y R_Z R_X first takes 54 more).
+template <class S>
+V3<S> turn_x(const S& deg, const V3<S>& v) {
+  S s, c;
+  sin_cos_t(deg2rad_t(deg), s, c);
+  return {v[0], c * v[1] - s * v[2], s * v[1] + c * v[2]};
+}
+template <class S>
+V3<S> turn_y(const S& deg, const V3<S>& v) {
+  S s, c;
+  sin_cos_t(deg2rad_t(deg), s, c);
+  return {c * v[0] + s * v[2], v[1], c * v[2] - s * v[0]};
+}
+template <class S>
+V3<S> turn_z(const S& deg, const V3<S>& v) {
+  S s, c;
+  sin_cos_t(deg2rad_t(deg), s, c);
+  return {c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]};
+}
+
+// p_GH in W from the girdle angles [deg]: R_C (L_c, 0, 0) + R_S r_S in D, R = R_Y R_Z R_X (the
+// clavicle's axial angle is 0), then x_W = -Z_D, y_W = -X_D, z_W = Y_D.
+template <class S>
+V3<S> gh_in_w_t(const ShoulderRhythmParams& p, const Vec3& r_s, const S& cy, const S& cz, const S& sy, const S& sz,
+                const S& sx) {
+  const V3<S> a = turn_y(cy, turn_z(cz, lift(cy, Vec3(p.clavicle_length, 0, 0))));
+  const V3<S> b = turn_y(sy, turn_z(sz, turn_x(sx, lift(cy, r_s))));
+  return {-1.0 * (a[2] + b[2]), -1.0 * (a[0] + b[0]), a[1] + b[1]};
+}
+
 template <class S>
 S row_t(const RhythmRow& r, double scale, const S& hy, const S& hz, double rest) {
   return r.constant + r.plane * hy + scale * r.elevation * hz + r.rest * rest;
@@ -301,16 +284,14 @@ V3<S> gh_offset_t(const ShoulderRhythm& r, const std::array<S, 4>& q) {
   const S cy = row_t(p.clavicle_y, e, hy, hz, p.c0_deg[0]), cz = row_t(p.clavicle_z, e, hy, hz, p.c0_deg[1]);
   const S sy = row_t(p.scapula_y, e, hy, hz, p.s0_deg[0]), sz = row_t(p.scapula_z, e, hy, hz, p.s0_deg[1]),
           sx = row_t(p.scapula_x, e, hy, hz, p.s0_deg[2]);
-  // gh_in_w(): world_from_d() (R_C (L_c, 0, 0) + R_S r_S)
-  const V3<double> lc{p.clavicle_length, 0.0, 0.0}, rs{r.r_s[0], r.r_s[1], r.r_s[2]};
-  const V3<S> a = mul(yzx_t(cy, cz, make(q[0], 0.0, 0.0)), lc), b = mul(yzx_t(sy, sz, sx), rs);
-  const V3<S> p_d{a[0] + b[0], a[1] + b[1], a[2] + b[2]};
-  const M3<double> w{0, 0, -1, -1, 0, 0, 0, 1, 0};
-  V3<S> out;
-  for (int i = 0; i < 3; ++i) {
-    out[i] = sum3<S>(i, w[3 * i] * p_d[0], w[3 * i + 1] * p_d[1], w[3 * i + 2] * p_d[2]) - r.gh_rest[i];
-  }
-  return out;
+  const V3<S> w = gh_in_w_t(p, r.r_s, cy, cz, sy, sz, sx);
+  return {w[0] - r.gh_rest[0], w[1] - r.gh_rest[1], w[2] - r.gh_rest[2]};
+}
+
+Vec3 gh_in_w(const ShoulderRhythmParams& p, const Vec3& r_s, const GirdleAngles& a) {
+  const V3<double> w = gh_in_w_t<double>(p, r_s, a.clavicle_deg[0], a.clavicle_deg[1], a.scapula_deg[0],
+                                         a.scapula_deg[1], a.scapula_deg[2]);
+  return Vec3(w[0], w[1], w[2]);
 }
 
 Vec3 gh_offset_of(const ShoulderRhythm& r, const Eigen::Vector4d& q) {

@@ -223,6 +223,7 @@ Session::Session(const SessionConfig& c, const SessionParts& parts)
   rt::ExecutiveConfig ec;
   ec.inner_rate = rate;
   ec.outer_rate = 1000.0;
+  outer_rate_ = ec.outer_rate;
   ec.realtime.fifo = c.fifo;
   ec.host_heartbeat = c.host_heartbeat;
   executive_ = std::make_unique<rt::Executive>(ec, *hw_, robot_, *controller_, supervisor_,
@@ -285,6 +286,8 @@ void Session::begin() {
   executive_->start();
   executive_->post({rt::HostCommandType::kEnable});
   last_wrist_ = plant_->output().p_wrist;
+  // The log's records at the outer rate, reserved once: growing it would copy it about 14 times.
+  if (config_.keep_log) acc_.log.reserve(static_cast<std::size_t>(std::ceil(config_.duration * outer_rate_)) + 16);
   begun_ = true;
 }
 

@@ -338,5 +338,28 @@ TEST_F(Support, WithTheRhythmTheForceIsAboutTheMovedShoulder) {
   EXPECT_EQ(scope.count(), 0);
 }
 
+// S is solved once per elbow sample: the law's S is the solution for the sample it holds, to the
+// bit, as samples change at the sensor's rate (every 100th tick here) between ticks that repeat it.
+TEST_F(Support, WithTheRhythmSIsTheSolutionForEachNewElbowSample) {
+  ArmSupportParams p = params();
+  p.shoulder_rhythm = true;
+  ArmSupport c(p);
+  c.configure(emu);
+  const model::ShoulderRhythm r = model::make_shoulder_rhythm(p.rhythm);
+  const Vec3 e0 = elbow(wrist());
+  c.activate(input(0, e0, 0));
+  VecN tau(3);
+  double t = 0;
+  for (int k = 0; k < 1000; ++k) {
+    t += kDt;
+    const int sample = k / 100;
+    const Vec3 e = e0 + Vec3(0.002 * sample, -0.001 * sample, 0.0015 * sample);
+    c.update(input(t, e, t - 0.001 * (k % 100)), tau);
+    const Vec3 expected = shoulder_on_rhythm(r, p.shoulder, e);
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(c.shoulder()[i], expected[i]) << "tick " << k;
+  }
+  EXPECT_GT((c.shoulder() - shoulder_on_rhythm(r, p.shoulder, e0)).norm(), 1e-4);  // S did move
+}
+
 }  // namespace
 }  // namespace armrehab::control

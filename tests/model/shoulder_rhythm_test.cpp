@@ -244,7 +244,8 @@ void expect_same_bits(const Vec3& a, const Vec3& b, const char* what) {
 }
 
 // The rotations R_Y R_Z R_X as Eigen's general angle-axis formula gives them, which the rhythm
-// used before its rotations were written out: the shoulder's results must not have changed.
+// used before its rotations were applied to the vectors one by one (models.md): the same chain, to
+// rounding.
 Mat3 yzx_by_angle_axis(const Vec3& deg) {
   const Mat3 ry = Eigen::AngleAxisd(deg2rad(deg[0]), Vec3::UnitY()).toRotationMatrix();
   const Mat3 rz = Eigen::AngleAxisd(deg2rad(deg[1]), Vec3::UnitZ()).toRotationMatrix();
@@ -252,7 +253,7 @@ Mat3 yzx_by_angle_axis(const Vec3& deg) {
   return ry * rz * rx;
 }
 
-TEST(ShoulderRhythm, GirdleChainEqualsTheAngleAxisComputationBitForBit) {
+TEST(ShoulderRhythm, GirdleChainEqualsTheAngleAxisComputationToRounding) {
   const ShoulderRhythmParams p;
   const ShoulderRhythm r = make_shoulder_rhythm(p);
   Mat3 w_from_d;
@@ -265,7 +266,7 @@ TEST(ShoulderRhythm, GirdleChainEqualsTheAngleAxisComputationBitForBit) {
     a.scapula_deg = Vec3(deg(rng), trial % 5 == 0 ? 0.0 : deg(rng), deg(rng));
     const Vec3 p_d = yzx_by_angle_axis(a.clavicle_deg) * Vec3(p.clavicle_length, 0, 0) +
                      yzx_by_angle_axis(a.scapula_deg) * r.r_s;
-    expect_same_bits(gh_from_sc(p, a), w_from_d * p_d, "gh_from_sc");
+    EXPECT_NEAR((gh_from_sc(p, a) - w_from_d * p_d).norm(), 0.0, 1e-15) << trial;
   }
 }
 
@@ -295,11 +296,11 @@ TEST(ShoulderRhythm, OffsetOfEqualRhythmsIsTheSameAndAnyOtherInputGetsItsOwn) {
   EXPECT_GT((a_near - a1).norm(), 0.0);
 }
 
-// gh_offset() runs on its own small matrices (so that the same code gives the exact rate, on dual
-// numbers); its values are those of the Eigen computation gh_displacement() does, to the bit, with
-// the fade and the plane's hold applied as gh_offset() documents them. Random postures, the plane
-// faded (elevation under 30 deg) and full, the hanging arm and -0 among them.
-TEST(ShoulderRhythm, OffsetEqualsTheEigenComputationBitForBit) {
+// gh_offset() runs on a scalar that may be a dual number (so that the same code gives the exact
+// rate); its values are those gh_displacement() gives from the regression's angles, to the bit,
+// with the fade and the plane's hold applied as gh_offset() documents them. Random postures, the
+// plane faded (elevation under 30 deg) and full, the hanging arm and -0 among them.
+TEST(ShoulderRhythm, OffsetEqualsTheDisplacementOfItsAnglesBitForBit) {
   const ShoulderRhythmParams p;
   const ShoulderRhythm r = make_shoulder_rhythm(p);
   std::mt19937_64 rng(47);

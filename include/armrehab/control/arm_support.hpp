@@ -91,6 +91,10 @@ class ArmSupport final : public Controller {
   ArmSupportParams p_;
   model::ShoulderRhythm rhythm_;  // derived from p_.rhythm when p_.shoulder_rhythm
   Vec3 shoulder_ = Vec3::Zero();
+  // The elbow sample shoulder_ was placed for: the sensor's samples come at its rate (100 Hz), far
+  // below the loop's, and S depends on E alone, so S is solved again only for a new sample.
+  Vec3 shoulder_for_ = Vec3::Zero();
+  bool shoulder_solved_ = false;
   Compensation comp_;
   const model::RobotModel* robot_ = nullptr;
   VecN u_, zero_, q_last_, tau_support_;
