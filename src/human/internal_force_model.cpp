@@ -81,6 +81,7 @@ void ArmKinematics::set(const sim::Vec4& q) {
   }
   mj_kinematics(m_, d_.get());
   mj_comPos(m_, d_.get());
+  jg_current_ = false;
 }
 
 Eigen::Matrix<double, 3, 4> ArmKinematics::jac(int site, bool rotational) {
@@ -94,8 +95,11 @@ Eigen::Matrix<double, 3, 4> ArmKinematics::jac(int site, bool rotational) {
   Eigen::Matrix<double, 3, 4> j;
   for (int i = 0; i < 4; ++i) j.col(i) = jm.col(dof_[i]);
   if (girdle_) {
-    const Eigen::Matrix<double, 3, 4> jg = model::gh_offset_jacobian(rhythm_, Eigen::Vector4d(q_));
-    for (int k = 0; k < 3; ++k) j.noalias() += jm.col(girdle_dof_[k]) * jg.row(k);
+    if (!jg_current_) {
+      jg_ = model::gh_offset_jacobian(rhythm_, Eigen::Vector4d(q_));
+      jg_current_ = true;
+    }
+    for (int k = 0; k < 3; ++k) j.noalias() += jm.col(girdle_dof_[k]) * jg_.row(k);
   }
   return j;
 }

@@ -112,5 +112,36 @@ TEST(InteractionFit, AddAllocatesNothing) {
   EXPECT_EQ(scope.count(), 0);
 }
 
+// With the girdle, the slides' part of each Jacobian (d gh_offset / d q) is kept from the first
+// Jacobian after set() for the others at that posture: a kinematics moved through postures gives
+// every Jacobian exactly as a fresh one set to the same posture, and the robot model's to rounding.
+TEST(ArmKinematics, GirdleJacobiansAreThoseOfAFreshModelAtEachPosture) {
+  model::SceneSpec spec = model::make_scene(model::RobotKind::kNone, true, model::anthropometrics(75, 1.75));
+  spec.shoulder = model::ShoulderModel::kRhythm;
+  const model::RobotModel arm = model::build_robot_model(model::ChainKind::kArm, spec);
+  ASSERT_TRUE(arm.has_girdle);
+  ArmKinematics kin(arm);
+  model::RobotData d = model::make_data(arm);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.1, 1.2);
+  sim::PlantOutput out;
+  out.n_cuffs = 1;
+  out.cuff[0].force = Vec3(1.0, -2.0, 0.5);
+  for (int k = 0; k < 20; ++k) {
+    const sim::Vec4 q(u(rng), u(rng), u(rng), u(rng));
+    kin.set(q);
+    const auto jw = kin.wrist_jacobian();
+    const sim::Vec4 tau = kin.interaction_torque(out);
+    ArmKinematics fresh(arm);
+    fresh.set(q);
+    const sim::Vec4 tau_fresh = fresh.interaction_torque(out);
+    EXPECT_EQ(jw, fresh.wrist_jacobian()) << k;
+    EXPECT_EQ(tau, tau_fresh) << k;
+    model::set_configuration(arm, d, VecN(q));
+    const Mat3N J = model::frame_jacobian(arm, d, arm.site_wrist);
+    EXPECT_NEAR((jw - J).norm(), 0.0, 1e-12) << k;
+  }
+}
+
 }  // namespace
 }  // namespace armrehab::human

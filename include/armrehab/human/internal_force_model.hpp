@@ -89,6 +89,9 @@ class ArmKinematics {
   std::array<int, 3> girdle_dof_{{-1, -1, -1}};  // their dofs
   model::ShoulderRhythm rhythm_;                 // the rhythm they follow
   sim::Vec4 q_ = sim::Vec4::Zero();              // the posture last set
+  // d gh_offset / d q at q_, computed on the first Jacobian after set() and kept for the others.
+  Eigen::Matrix<double, 3, 4> jg_ = Eigen::Matrix<double, 3, 4>::Zero();
+  bool jg_current_ = false;
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jp_, jr_;  // MuJoCo's 3 x nv
 };
 
