@@ -212,11 +212,45 @@ void ensure_com(const RobotModel& model, RobotData& data) {
   data.com_current = true;
 }
 
+namespace {
+
+// The site's translational Jacobian (3 x nv, row-major, into jac) from the kinematics alone: for
+// each joint on the path from the site's body to the world, a hinge's column is a x (p - anchor)
+// and a slide's is a; every other column is zero. mj_jacSite gives the same to rounding from the
+// com-based dof frames, which need mj_comPos first.
+void site_jacobian(const mjModel* m, const mjData* d, int site, double* jac) {
+  const int nv = m->nv;
+  for (int k = 0; k < 3 * nv; ++k) jac[k] = 0.0;
+  const double* p = d->site_xpos + 3 * site;
+  for (int b = m->site_bodyid[site]; b > 0; b = m->body_parentid[b]) {
+    for (int n = 0; n < m->body_jntnum[b]; ++n) {
+      const int j = m->body_jntadr[b] + n;
+      const int v = m->jnt_dofadr[j];
+      const double* a = d->xaxis + 3 * j;
+      if (m->jnt_type[j] == mjJNT_SLIDE) {
+        for (int r = 0; r < 3; ++r) jac[r * nv + v] = a[r];
+      } else {
+        const double* c = d->xanchor + 3 * j;
+        const double r0 = p[0] - c[0], r1 = p[1] - c[1], r2 = p[2] - c[2];
+        jac[v] = a[1] * r2 - a[2] * r1;
+        jac[nv + v] = a[2] * r0 - a[0] * r2;
+        jac[2 * nv + v] = a[0] * r1 - a[1] * r0;
+      }
+    }
+  }
+}
+
+}  // namespace
+
 const Mat3N& frame_jacobian(const RobotModel& model, RobotData& data, int site) {
   const mjModel* m = model.mj.get();
   const int nv = m->nv;
-  ensure_com(model, data);
-  mj_jacSite(m, data.mj.get(), data.jac_buf.data(), nullptr, site);
+  if (!model.body_rot.empty()) {
+    site_jacobian(m, data.mj.get(), site, data.jac_buf.data());
+  } else {
+    ensure_com(model, data);
+    mj_jacSite(m, data.mj.get(), data.jac_buf.data(), nullptr, site);
+  }
   // J = J_mj T
   for (int r = 0; r < 3; ++r) {
     for (int i = 0; i < model.n; ++i) {

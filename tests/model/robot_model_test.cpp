@@ -163,16 +163,20 @@ void expect_gravity_is_the_rne(const RobotModel& rm, RobotData& rd, std::uint64_
       for (int v = 0; v < m->nv; ++v) e += rm.T(v, i) * rne[v];
       EXPECT_NEAR(g[i], e, 1e-12 * (1 + std::abs(e))) << "trial " << trial << " column " << i;
     }
-    // The com-based stage on demand: the Jacobian is the fresh data's.
-    const Mat3N J = frame_jacobian(rm, rd, rm.site_ee);
-    mj_jacSite(m, ref.get(), jac.data(), nullptr, rm.site_ee);
-    for (int i = 0; i < rm.n && !rm.has_girdle; ++i) {
-      for (int r = 0; r < 3; ++r) {
-        double e = 0;
-        for (int v = 0; v < m->nv; ++v) e += jac[r * m->nv + v] * rm.T(v, i);
-        EXPECT_EQ(J(r, i), e) << "trial " << trial;
+    // The Jacobian from the kinematics alone is MuJoCo's (com-based) to rounding, at every site.
+    for (int site = 0; site < m->nsite; ++site) {
+      const Mat3N J = frame_jacobian(rm, rd, site);
+      mj_jacSite(m, ref.get(), jac.data(), nullptr, site);
+      for (int i = 0; i < rm.n && !rm.has_girdle; ++i) {
+        for (int r = 0; r < 3; ++r) {
+          double e = 0;
+          for (int v = 0; v < m->nv; ++v) e += jac[r * m->nv + v] * rm.T(v, i);
+          EXPECT_NEAR(J(r, i), e, 1e-14) << "trial " << trial << " site " << site;
+        }
       }
     }
+    // The com-based stage on demand (the mass matrix), as a fresh data has it.
+    mass_matrix(rm, rd);
     for (int k = 0; k < 10 * m->nbody; ++k) ASSERT_EQ(rd.mj->cinert[k], ref->cinert[k]);
     // gravity_at() by the model's own kinematics: MuJoCo's RNE to rounding, data.mj untouched.
     const VecN q2 = random_q(rm, rng);
