@@ -125,7 +125,15 @@ RobotModel build_robot_model(ChainKind kind, const SceneSpec& spec, const ModelE
   }
   if (tree_of_hinges_and_slides) {
     r.body_rot.assign(9 * m->nbody, 0.0);
-    for (int b = 0; b < m->nbody; ++b) mju_quat2Mat(r.body_rot.data() + 9 * b, m->body_quat + 4 * b);
+    r.body_irot.assign(9 * m->nbody, 0.0);
+    for (int b = 0; b < m->nbody; ++b) {
+      mju_quat2Mat(r.body_rot.data() + 9 * b, m->body_quat + 4 * b);
+      mju_quat2Mat(r.body_irot.data() + 9 * b, m->body_iquat + 4 * b);
+    }
+    r.site_rot.assign(9 * m->nsite, 0.0);
+    for (int i = 0; i < m->nsite; ++i) mju_quat2Mat(r.site_rot.data() + 9 * i, m->site_quat + 4 * i);
+    r.geom_rot.assign(9 * m->ngeom, 0.0);
+    for (int i = 0; i < m->ngeom; ++i) mju_quat2Mat(r.geom_rot.data() + 9 * i, m->geom_quat + 4 * i);
   }
   // Recompute the constants that derive from the (possibly perturbed) masses.
   MjDataPtr scratch(mj_makeData(m));
@@ -148,6 +156,7 @@ RobotData make_data(const RobotModel& model) {
   d.mass_buf.assign(m->nv * m->nv, 0.0);
   d.body_buf.assign(4 * m->nbody, 0.0);
   d.fk_buf.assign(15 * m->nbody + 6 * m->njnt + m->nq, 0.0);
+  d.geoms_current = false;
   d.of = m;
   d.qp_set = VecN::Zero(model.n_passive);
   return d;
@@ -160,6 +169,12 @@ bool same_bits(const VecN& a, const VecN& b) {
   return a.size() == b.size() &&
          std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
 }
+
+void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* xmat, double* xpos, double* xipos,
+                          double* xanchor, double* xaxis);
+void place_object(const double* xmat, const double* xpos, int body, const double* pos, const double* rot,
+                  double* p, double* r);
+void mul3(const double* A, const double* B, double* C);
 
 void write_qpos(const RobotModel& model, RobotData& data) {
   const mjModel* m = model.mj.get();
@@ -176,8 +191,19 @@ void write_qpos(const RobotModel& model, RobotData& data) {
     const Vec3 gh = gh_offset(model.rhythm, Eigen::Vector4d(data.q.head<4>()));
     for (int k = 0; k < 3; ++k) d->qpos[model.girdle_dof[k]] = gh[k];
   }
-  // Positions; the com-based stage on first use (ensure_com()).
-  mj_kinematics(m, d);
+  // Positions; the geoms' frames and the com-based stage on first use (ensure_geoms(), ensure_com()).
+  if (model.body_rot.empty()) {
+    mj_kinematics(m, d);
+    data.geoms_current = true;
+  } else {
+    kinematics_of_bodies(model, d->qpos, d->xmat, d->xpos, d->xipos, d->xanchor, d->xaxis);
+    for (int b = 0; b < m->nbody; ++b) mul3(d->xmat + 9 * b, model.body_irot.data() + 9 * b, d->ximat + 9 * b);
+    for (int i = 0; i < m->nsite; ++i) {
+      place_object(d->xmat, d->xpos, m->site_bodyid[i], m->site_pos + 3 * i, model.site_rot.data() + 9 * i,
+                   d->site_xpos + 3 * i, d->site_xmat + 9 * i);
+    }
+    data.geoms_current = false;
+  }
   data.com_current = false;
   data.qp_set = data.qp;
   ++data.configurations;
@@ -204,6 +230,17 @@ const Vec3& frame_position(const RobotModel& model, RobotData& data, int site) {
   const double* x = data.mj->site_xpos + 3 * site;
   data.p = Vec3(x[0], x[1], x[2]);
   return data.p;
+}
+
+void ensure_geoms(const RobotModel& model, RobotData& data) {
+  if (data.geoms_current) return;
+  const mjModel* m = model.mj.get();
+  mjData* d = data.mj.get();
+  for (int i = 0; i < m->ngeom; ++i) {
+    place_object(d->xmat, d->xpos, m->geom_bodyid[i], m->geom_pos + 3 * i, model.geom_rot.data() + 9 * i,
+                 d->geom_xpos + 3 * i, d->geom_xmat + 9 * i);
+  }
+  data.geoms_current = true;
 }
 
 void ensure_com(const RobotModel& model, RobotData& data) {
@@ -322,28 +359,28 @@ inline void rotate(const double* R, const double* x, double* y) {
   for (int i = 0; i < 3; ++i) y[i] = R[3 * i] * x[0] + R[3 * i + 1] * x[1] + R[3 * i + 2] * x[2];
 }
 // C = A B, 3 x 3 row-major; C may not alias A or B.
-inline void mul3(const double* A, const double* B, double* C) {
+void mul3(const double* A, const double* B, double* C) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
 }
 
-// The bodies' centres and the joints' anchors and axes at qpos, by the body-tree recursion of
-// mj_kinematics: a body's frame is its parent's times its fixed offset, then each of its joints in
-// order (a slide moves it along the axis, a hinge turns it about the anchor). Hinges and slides only.
-void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* frames, double* xipos,
+// The bodies' frames (xmat row-major 3 x 3 and xpos per body), centres, and the joints' anchors and
+// axes at qpos, by the body-tree recursion of mj_kinematics: a body's frame is its parent's times
+// its fixed offset, then each of its joints in order (a slide moves it along the axis, a hinge
+// turns it about the anchor). Hinges and slides only.
+void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* xmat, double* xpos, double* xipos,
                           double* xanchor, double* xaxis) {
   const mjModel* m = model.mj.get();
-  // frames: per body, R (9) then x (3); the world is the identity at the origin.
-  double* w = frames;
-  for (int k = 0; k < 12; ++k) w[k] = (k == 0 || k == 4 || k == 8) ? 1.0 : 0.0;
-  for (int k = 0; k < 3; ++k) xipos[k] = 0.0;
+  for (int k = 0; k < 9; ++k) xmat[k] = (k == 0 || k == 4 || k == 8) ? 1.0 : 0.0;
+  for (int k = 0; k < 3; ++k) xpos[k] = xipos[k] = 0.0;
   for (int b = 1; b < m->nbody; ++b) {
-    const double* P = frames + 12 * m->body_parentid[b];
-    double* R = frames + 12 * b;
-    double* x = R + 9;
+    const int parent = m->body_parentid[b];
+    const double* P = xmat + 9 * parent;
+    double* R = xmat + 9 * b;
+    double* x = xpos + 3 * b;
     mul3(P, model.body_rot.data() + 9 * b, R);
     rotate(P, m->body_pos + 3 * b, x);
-    for (int k = 0; k < 3; ++k) x[k] += P[9 + k];
+    for (int k = 0; k < 3; ++k) x[k] += xpos[3 * parent + k];
     for (int n = 0; n < m->body_jntnum[b]; ++n) {
       const int j = m->body_jntadr[b] + n;
       const double* a = m->jnt_axis + 3 * j;
@@ -373,6 +410,14 @@ void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* f
     rotate(R, m->body_ipos + 3 * b, xipos + 3 * b);
     for (int k = 0; k < 3; ++k) xipos[3 * b + k] += x[k];
   }
+}
+
+// An object's world frame from its body's and its fixed offset: p = x_b + R_b pos, R = R_b rot.
+void place_object(const double* xmat, const double* xpos, int body, const double* pos, const double* rot,
+                  double* p, double* r) {
+  rotate(xmat + 9 * body, pos, p);
+  for (int k = 0; k < 3; ++k) p[k] += xpos[3 * body + k];
+  mul3(xmat + 9 * body, rot, r);
 }
 
 // g = T' g_mj.
@@ -406,8 +451,9 @@ const VecN& gravity_at(const RobotModel& model, RobotData& data, const VecN& q) 
     return gravity(model, data);
   }
   const mjModel* m = model.mj.get();
-  double* frames = data.fk_buf.data();
-  double* xipos = frames + 12 * m->nbody;
+  double* xmat = data.fk_buf.data();
+  double* xpos = xmat + 9 * m->nbody;
+  double* xipos = xpos + 3 * m->nbody;
   double* xanchor = xipos + 3 * m->nbody;
   double* xaxis = xanchor + 3 * m->njnt;
   double* qpos = xaxis + 3 * m->njnt;
@@ -422,7 +468,7 @@ const VecN& gravity_at(const RobotModel& model, RobotData& data, const VecN& q) 
     const Vec3 gh = gh_offset(model.rhythm, Eigen::Vector4d(q.head<4>()));
     for (int k = 0; k < 3; ++k) qpos[model.girdle_dof[k]] = gh[k];
   }
-  kinematics_of_bodies(model, qpos, frames, xipos, xanchor, xaxis);
+  kinematics_of_bodies(model, qpos, xmat, xpos, xipos, xanchor, xaxis);
   gravity_by_subtrees(m, xipos, xanchor, xaxis, data);
   project_gravity(model, data);
   data.gravity_of = -1;

@@ -69,7 +69,7 @@ SceneView::SceneView(const model::SceneSpec& spec, model::RobotKind robot) : kin
 
 void SceneView::place(const model::RobotModel& m, model::RobotData& d, const std::vector<int>& geoms,
                       std::vector<Pose>& out) const {
-  (void)m;
+  model::ensure_geoms(m, d);
   for (int i : geoms) {
     Pose p;
     for (int k = 0; k < 3; ++k) p[k] = d.mj->geom_xpos[3 * i + k];

@@ -175,9 +175,25 @@ void expect_gravity_is_the_rne(const RobotModel& rm, RobotData& rd, std::uint64_
         }
       }
     }
-    // The com-based stage on demand (the mass matrix), as a fresh data has it.
+    // The positions set_configuration() computes are mj_kinematics's to rounding, the geoms' on
+    // demand; the com-based stage on demand (the mass matrix) follows from them.
+    auto expect_close = [&](const double* a, const double* b, int count, const char* what) {
+      for (int k = 0; k < count; ++k) ASSERT_NEAR(a[k], b[k], 1e-14) << what << " [" << k << "], trial " << trial;
+    };
+    expect_close(rd.mj->xpos, ref->xpos, 3 * m->nbody, "xpos");
+    expect_close(rd.mj->xmat, ref->xmat, 9 * m->nbody, "xmat");
+    expect_close(rd.mj->xipos, ref->xipos, 3 * m->nbody, "xipos");
+    expect_close(rd.mj->ximat, ref->ximat, 9 * m->nbody, "ximat");
+    expect_close(rd.mj->xanchor, ref->xanchor, 3 * m->njnt, "xanchor");
+    expect_close(rd.mj->xaxis, ref->xaxis, 3 * m->njnt, "xaxis");
+    expect_close(rd.mj->site_xpos, ref->site_xpos, 3 * m->nsite, "site_xpos");
+    expect_close(rd.mj->site_xmat, ref->site_xmat, 9 * m->nsite, "site_xmat");
+    ensure_geoms(rm, rd);
+    expect_close(rd.mj->geom_xpos, ref->geom_xpos, 3 * m->ngeom, "geom_xpos");
+    expect_close(rd.mj->geom_xmat, ref->geom_xmat, 9 * m->ngeom, "geom_xmat");
     mass_matrix(rm, rd);
-    for (int k = 0; k < 10 * m->nbody; ++k) ASSERT_EQ(rd.mj->cinert[k], ref->cinert[k]);
+    expect_close(rd.mj->cinert, ref->cinert, 10 * m->nbody, "cinert");
+    expect_close(rd.mj->cdof, ref->cdof, 6 * m->nv, "cdof");
     // gravity_at() by the model's own kinematics: MuJoCo's RNE to rounding, data.mj untouched.
     const VecN q2 = random_q(rm, rng);
     const std::vector<double> qpos_before(rd.mj->qpos, rd.mj->qpos + m->nq);

@@ -58,6 +58,9 @@ struct RobotModel {
   // For gravity_at(): each body's fixed rotation from its parent (row-major 3 x 3, MuJoCo's
   // body_quat as a matrix), empty when a joint is neither a hinge nor a slide.
   std::vector<double> body_rot;
+  std::vector<double> body_irot;  // each body's inertial frame in its frame (body_iquat), 9 x nbody
+  std::vector<double> site_rot;   // each site's frame in its body's (site_quat), 9 x nsite
+  std::vector<double> geom_rot;   // each geom's frame in its body's (geom_quat), 9 x ngeom
 };
 
 // Per-model scratch and results; sized once by make_data(), never reallocated.
@@ -81,15 +84,19 @@ struct RobotData {
   long configurations = 0;  // set_configuration() and set_passive() calls so far
   long gravity_of = -1;     // `configurations` when gravity() last wrote g
   bool com_current = false;  // mj's com-based quantities (cinert, cdof) are those of its positions
+  bool geoms_current = false;  // mj's geom frames are those of its positions
 };
 
 // Compiles the chain from the scene's templates. The arm chain uses the scene's anthropometrics.
 RobotModel build_robot_model(ChainKind kind, const SceneSpec& spec, const ModelErrors& errors = {});
 RobotData make_data(const RobotModel& model);
 
-// Sets q (and the passive angles, if the model has any) and computes the positions (MuJoCo's
-// kinematics). The com-based inertias and dof frames (mj_comPos) follow on first use, by
-// frame_jacobian(), mass_matrix() or ensure_com(): gravity() needs only the positions.
+// Sets q (and the passive angles, if the model has any) and computes the positions: the bodies'
+// frames, centres and inertial frames, the joints' anchors and axes and the sites' frames in
+// data.mj, as MuJoCo's mj_kinematics does to rounding (the same tree recursion, with rotation
+// matrices for its quaternions; a chain with a ball or free joint runs mj_kinematics itself). The
+// geoms' frames follow on first use (ensure_geoms()), the com-based inertias and dof frames
+// (mj_comPos) by mass_matrix() or ensure_com(); gravity() and frame_jacobian() need neither.
 void set_configuration(const RobotModel& model, RobotData& data, const VecN& q);
 void set_passive(const RobotModel& model, RobotData& data, const VecN& qp);
 
@@ -104,6 +111,8 @@ inline bool gravity_current(const RobotData& data) { return data.gravity_of == d
 // Computes mj's com-based quantities (mj_comPos) for its positions unless they are current; code
 // that calls MuJoCo's com-based functions (mj_comVel, mj_rne, mj_jac*) on data.mj itself calls it first.
 void ensure_com(const RobotModel& model, RobotData& data);
+// Computes the geoms' world frames (geom_xpos, geom_xmat) for data.mj's positions unless current.
+void ensure_geoms(const RobotModel& model, RobotData& data);
 
 // After set_configuration(): a site's world position, its Jacobian d p / d q, the torque that
 // holds the chain against gravity, and the joint-space inertia. Each writes its field and returns it.
