@@ -141,18 +141,15 @@ TEST_P(RobotModelChain, GravityEqualsTheGradientOfPotentialEnergy) {
 
 // gravity() sums the subtrees' masses and centres; MuJoCo's RNE at rest on a fresh mjData of the
 // same model (mj_kinematics, mj_comPos, mj_rne with qvel = 0) is the reference, to rounding. The
-// same data then serves a Jacobian and MuJoCo's com-based functions after ensure_com(), as on a
-// fresh data, to the bit. Run on each chain and on the arm with the girdle's slides.
+// positions, Jacobians and com-based quantities of the same data are MuJoCo's to rounding too.
+// Run on each chain and on the arm with the girdle's slides.
 void expect_gravity_is_the_rne(const RobotModel& rm, RobotData& rd, std::uint64_t seed) {
   const mjModel* m = rm.mj.get();
   MjDataPtr ref(mj_makeData(m));
   std::vector<double> rne(m->nv), jac(3 * m->nv);
   std::mt19937_64 rng(seed);
-  for (int trial = 0; trial < 50; ++trial) {
-    random_passive(rm, rd, rng);
-    const VecN q = random_q(rm, rng);
-    set_configuration(rm, rd, q);
-    const VecN g = gravity(rm, rd);
+  // MuJoCo's pipeline on ref at rd's qpos, and g against T' of its RNE.
+  auto expect_rne = [&](const VecN& g, const char* what, int trial) {
     mju_copy(ref->qpos, rd.mj->qpos, m->nq);
     mju_zero(ref->qvel, m->nv);
     mj_kinematics(m, ref.get());
@@ -161,8 +158,14 @@ void expect_gravity_is_the_rne(const RobotModel& rm, RobotData& rd, std::uint64_
     for (int i = 0; i < rm.n; ++i) {
       double e = 0;
       for (int v = 0; v < m->nv; ++v) e += rm.T(v, i) * rne[v];
-      EXPECT_NEAR(g[i], e, 1e-12 * (1 + std::abs(e))) << "trial " << trial << " column " << i;
+      EXPECT_NEAR(g[i], e, 1e-12 * (1 + std::abs(e))) << what << ", trial " << trial << " column " << i;
     }
+  };
+  for (int trial = 0; trial < 50; ++trial) {
+    random_passive(rm, rd, rng);
+    const VecN q = random_q(rm, rng);
+    set_configuration(rm, rd, q);
+    expect_rne(gravity(rm, rd), "gravity", trial);
     // The Jacobian from the kinematics alone is MuJoCo's (com-based) to rounding, at every site.
     for (int site = 0; site < m->nsite; ++site) {
       const Mat3N J = frame_jacobian(rm, rd, site);
@@ -202,15 +205,7 @@ void expect_gravity_is_the_rne(const RobotModel& rm, RobotData& rd, std::uint64_
     EXPECT_TRUE(configured_at(rm, rd, q, rd.qp));
     EXPECT_EQ(std::vector<double>(rd.mj->qpos, rd.mj->qpos + m->nq), qpos_before);
     set_configuration(rm, rd, q2);
-    mju_copy(ref->qpos, rd.mj->qpos, m->nq);
-    mj_kinematics(m, ref.get());
-    mj_comPos(m, ref.get());
-    mj_rne(m, ref.get(), 0, rne.data());
-    for (int i = 0; i < rm.n; ++i) {
-      double e = 0;
-      for (int v = 0; v < m->nv; ++v) e += rm.T(v, i) * rne[v];
-      EXPECT_NEAR(g2[i], e, 1e-12 * (1 + std::abs(e))) << "gravity_at, trial " << trial << " column " << i;
-    }
+    expect_rne(g2, "gravity_at", trial);
   }
 }
 
