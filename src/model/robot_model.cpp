@@ -176,21 +176,28 @@ void place_object(const double* xmat, const double* xpos, int body, const double
                   double* p, double* r);
 void mul3(const double* A, const double* B, double* C);
 
+// MuJoCo's qpos for the chain at q with the passive angles qp: qpos = T q, the passive joints at
+// qp, the GH slides on the rhythm. All chain joints are hinges or slides, so qpos and dof indices
+// coincide.
+void compose_qpos(const RobotModel& model, const VecN& q, const VecN& qp, double* qpos) {
+  const int nv = model.mj->nv;
+  for (int v = 0; v < nv; ++v) {
+    double x = 0.0;
+    for (int i = 0; i < model.n; ++i) x += model.T(v, i) * q[i];
+    qpos[v] = x;
+  }
+  for (int k = 0; k < model.n_passive; ++k) qpos[model.passive_dof[k]] = qp[k];
+  if (model.has_girdle) {
+    const Vec3 gh = gh_offset(model.rhythm, Eigen::Vector4d(q.head<4>()));
+    for (int k = 0; k < 3; ++k) qpos[model.girdle_dof[k]] = gh[k];
+  }
+}
+
 void write_qpos(const RobotModel& model, RobotData& data) {
   const mjModel* m = model.mj.get();
   mjData* d = data.mj.get();
-  // All chain joints are hinges or slides, so qpos and dof indices coincide.
-  for (int v = 0; v < m->nv; ++v) {
-    double x = 0.0;
-    for (int i = 0; i < model.n; ++i) x += model.T(v, i) * data.q[i];
-    d->qpos[v] = x;
-    d->qvel[v] = 0.0;
-  }
-  for (int k = 0; k < model.n_passive; ++k) d->qpos[model.passive_dof[k]] = data.qp[k];
-  if (model.has_girdle) {
-    const Vec3 gh = gh_offset(model.rhythm, Eigen::Vector4d(data.q.head<4>()));
-    for (int k = 0; k < 3; ++k) d->qpos[model.girdle_dof[k]] = gh[k];
-  }
+  compose_qpos(model, data.q, data.qp, d->qpos);
+  mju_zero(d->qvel, m->nv);
   // Positions; the geoms' frames and the com-based stage on first use (ensure_geoms(), ensure_com()).
   if (model.body_rot.empty()) {
     mj_kinematics(m, d);
@@ -457,17 +464,7 @@ const VecN& gravity_at(const RobotModel& model, RobotData& data, const VecN& q) 
   double* xanchor = xipos + 3 * m->nbody;
   double* xaxis = xanchor + 3 * m->njnt;
   double* qpos = xaxis + 3 * m->njnt;
-  // qpos as write_qpos() sets it.
-  for (int v = 0; v < m->nv; ++v) {
-    double x = 0.0;
-    for (int i = 0; i < model.n; ++i) x += model.T(v, i) * q[i];
-    qpos[v] = x;
-  }
-  for (int k = 0; k < model.n_passive; ++k) qpos[model.passive_dof[k]] = data.qp[k];
-  if (model.has_girdle) {
-    const Vec3 gh = gh_offset(model.rhythm, Eigen::Vector4d(q.head<4>()));
-    for (int k = 0; k < 3; ++k) qpos[model.girdle_dof[k]] = gh[k];
-  }
+  compose_qpos(model, q, data.qp, qpos);
   kinematics_of_bodies(model, qpos, xmat, xpos, xipos, xanchor, xaxis);
   gravity_by_subtrees(m, xipos, xanchor, xaxis, data);
   project_gravity(model, data);

@@ -22,6 +22,9 @@
 namespace armrehab::protocol {
 namespace {
 
+// The executive's outer (controller) rate [Hz]: the rate of the log's records.
+constexpr double kOuterRate = 1000.0;
+
 // Start postures of the subject's arm [rad]: abduction, flexion, internal rotation, elbow.
 sim::Vec4 start_posture(model::RobotKind robot) {
   if (robot == model::RobotKind::kEmu) {
@@ -222,8 +225,7 @@ Session::Session(const SessionConfig& c, const SessionParts& parts)
 
   rt::ExecutiveConfig ec;
   ec.inner_rate = rate;
-  ec.outer_rate = 1000.0;
-  outer_rate_ = ec.outer_rate;
+  ec.outer_rate = kOuterRate;
   ec.realtime.fifo = c.fifo;
   ec.host_heartbeat = c.host_heartbeat;
   executive_ = std::make_unique<rt::Executive>(ec, *hw_, robot_, *controller_, supervisor_,
@@ -287,7 +289,7 @@ void Session::begin() {
   executive_->post({rt::HostCommandType::kEnable});
   last_wrist_ = plant_->output().p_wrist;
   // The log's records at the outer rate, reserved once: growing it would copy it about 14 times.
-  if (config_.keep_log) acc_.log.reserve(static_cast<std::size_t>(std::ceil(config_.duration * outer_rate_)) + 16);
+  if (config_.keep_log) acc_.log.reserve(static_cast<std::size_t>(std::ceil(config_.duration * kOuterRate)) + 16);
   begun_ = true;
 }
 

@@ -254,17 +254,14 @@ void Plant::apply_cuffs() {
 
 void Plant::apply_girdle() {
   mjData* d = data_.get();
-  Vec4 q, dq;
-  for (int k = 0; k < 4; ++k) {
-    q[k] = d->qpos[arm_qadr_[k]];
-    dq[k] = d->qvel[arm_qadr_[k]];
-  }
   // f_gh = c_gh + K_g (d(q) - x_gh) + D_g (J_d dq - dx_gh), d and J_d dq as sensed when the state
   // is the one sense() read (it is, unless a caller wrote the state since).
-  if (std::memcmp(q.data(), girdle_q_.data(), sizeof(q)) != 0 ||
-      std::memcmp(dq.data(), girdle_dq_.data(), sizeof(dq)) != 0) {
-    sense_girdle();
+  bool same = true;
+  for (int k = 0; k < 4; ++k) {
+    same = same && std::memcmp(&d->qpos[arm_qadr_[k]], &girdle_q_[k], sizeof(double)) == 0 &&
+           std::memcmp(&d->qvel[arm_qadr_[k]], &girdle_dq_[k], sizeof(double)) == 0;
   }
+  if (!same) sense_girdle();
   const Vec3& target = girdle_target_;
   const Vec3& rate = girdle_rate_;
   const double kg = config_.scene.girdle_stiffness, dg = config_.scene.girdle_damping;

@@ -35,6 +35,12 @@ struct Support : ::testing::Test {
     p.recover_time = 0.1;
     return p;
   }
+  // The same law for a subject with the girdle: S on the rhythm.
+  ArmSupportParams rhythm_params() {
+    ArmSupportParams p = params();
+    p.shoulder_rhythm = true;
+    return p;
+  }
   Vec3 wrist() {
     model::RobotData d = model::make_data(emu);
     model::set_configuration(emu, d, q);
@@ -307,8 +313,7 @@ TEST(ShoulderOnRhythm, RecoversTheGhCentreFromTheElbowOverTheWorkspace) {
 // The law with shoulder_rhythm takes S on the rhythm: F_eq about the moved GH centre, and its
 // posture check uses |SE| from there (an elbow placed from the moved centre is a good posture).
 TEST_F(Support, WithTheRhythmTheForceIsAboutTheMovedShoulder) {
-  ArmSupportParams p = params();
-  p.shoulder_rhythm = true;
+  const ArmSupportParams p = rhythm_params();
   ArmSupport c(p);
   c.configure(emu);
   const model::ShoulderRhythm r = model::make_shoulder_rhythm(p.rhythm);
@@ -341,8 +346,7 @@ TEST_F(Support, WithTheRhythmTheForceIsAboutTheMovedShoulder) {
 // S is solved once per elbow sample: the law's S is the solution for the sample it holds, to the
 // bit, as samples change at the sensor's rate (every 100th tick here) between ticks that repeat it.
 TEST_F(Support, WithTheRhythmSIsTheSolutionForEachNewElbowSample) {
-  ArmSupportParams p = params();
-  p.shoulder_rhythm = true;
+  const ArmSupportParams p = rhythm_params();
   ArmSupport c(p);
   c.configure(emu);
   const model::ShoulderRhythm r = model::make_shoulder_rhythm(p.rhythm);

@@ -179,7 +179,6 @@ class Session {
   bool sampled_ = false;                // on_sample_ saw the start
   SessionResult acc_;                   // what the host side drained so far
   double wall_ = 0;                     // wall time of the ticks so far [s]
-  double outer_rate_ = 1000.0;          // the executive's outer rate [Hz]
   std::function<void(const sim::PlantOutput&)> on_sample_;
   double sample_period_ = 0.01;
 };
