@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -93,7 +94,15 @@ Plant::Plant(const PlantConfig& config) : config_(config), rng_(config.seed) {
     c.robot_body = m->site_bodyid[c.robot_site];
     c.arm_body = m->site_bodyid[c.arm_site];
     c.params = p;
-    cuffs_.push_back(c);
+    const std::vector<int> a = chain_dofs(m, c.robot_body), b = chain_dofs(m, c.arm_body);
+    std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(c.dofs));
+    for (const int v : c.dofs) {
+      c.on_r.push_back(std::binary_search(a.begin(), a.end(), v) ? 1 : 0);
+      c.on_a.push_back(std::binary_search(b.begin(), b.end(), v) ? 1 : 0);
+    }
+    c.jr.assign(6 * c.dofs.size(), 0.0);
+    c.ja.assign(6 * c.dofs.size(), 0.0);
+    cuffs_.push_back(std::move(c));
   };
   if (has_arm_ && config.scene.robot == model::RobotKind::kAble) {
     add_cuff("able_cuff_ua", "arm_cuff_ua", config.scene.cuff_ua);
@@ -102,8 +111,6 @@ Plant::Plant(const PlantConfig& config) : config_(config), rng_(config.seed) {
     add_cuff("emu_splint", "arm_wrist", config.scene.splint);
   }
 
-  jac_r_.assign(6 * m->nv, 0.0);
-  jac_a_.assign(6 * m->nv, 0.0);
   tau_max_ = VecN::Zero(n_);
   enc_resolution_ = VecN::Zero(n_);
   const double reduction = is_emu_ ? model::emu::kReduction : s.able_reduction;
@@ -216,19 +223,51 @@ void Plant::reset_aligned(const Vec4& q_arm) {
   reset(q_robot, q_wrist, q_arm);
 }
 
-void Plant::apply_cuffs() {
+std::vector<int> Plant::chain_dofs(const mjModel* m, int body) {
+  std::vector<int> dofs;
+  while (body > 0 && m->body_dofnum[body] == 0) body = m->body_parentid[body];
+  if (body <= 0) return dofs;
+  for (int v = m->body_dofadr[body] + m->body_dofnum[body] - 1; v >= 0; v = m->dof_parentid[v]) dofs.push_back(v);
+  std::sort(dofs.begin(), dofs.end());
+  return dofs;
+}
+
+void Plant::site_jacobian_columns(int site, const std::vector<int>& dofs, const std::vector<char>& on,
+                                  double* jac) const {
   const mjModel* m = model_.get();
-  mjData* d = data_.get();
-  const int nv = m->nv;
-  const Eigen::Map<const Eigen::VectorXd> qvel(d->qvel, nv);
-  Eigen::Map<Eigen::VectorXd> qfrc(d->qfrc_applied, nv);
+  const mjData* d = data_.get();
+  const double* p = d->site_xpos + 3 * site;
+  const double* com = d->subtree_com + 3 * m->body_rootid[m->site_bodyid[site]];
+  const double r[3] = {p[0] - com[0], p[1] - com[1], p[2] - com[2]};
+  const size_t n = dofs.size();
+  for (size_t k = 0; k < n; ++k) {
+    const int v = dofs[k];
+    const double* c = d->cdof + 6 * v;  // [rotation; translation]
+    if (!on[k]) {
+      for (int row = 0; row < 6; ++row) jac[row * n + k] = 0.0;
+      continue;
+    }
+    jac[0 * n + k] = c[3] + (c[1] * r[2] - c[2] * r[1]);
+    jac[1 * n + k] = c[4] + (c[2] * r[0] - c[0] * r[2]);
+    jac[2 * n + k] = c[5] + (c[0] * r[1] - c[1] * r[0]);
+    jac[3 * n + k] = c[0];
+    jac[4 * n + k] = c[1];
+    jac[5 * n + k] = c[2];
+  }
+}
+
+void Plant::apply_cuffs() {
+  const mjData* d = data_.get();
+  const double* qvel = d->qvel;
+  double* qfrc = data_->qfrc_applied;
   for (size_t k = 0; k < cuffs_.size(); ++k) {
-    const Cuff& c = cuffs_[k];
-    // Site Jacobians give both the site velocities and the map of the wrench to joint forces.
-    mj_jacSite(m, d, jac_r_.data(), jac_r_.data() + 3 * nv, c.robot_site);
-    mj_jacSite(m, d, jac_a_.data(), jac_a_.data() + 3 * nv, c.arm_site);
-    const Eigen::Map<const RowJac> jr(jac_r_.data(), 6, nv);
-    const Eigen::Map<const RowJac> ja(jac_a_.data(), 6, nv);
+    Cuff& c = cuffs_[k];
+    // Site Jacobians give both the site velocities and the map of the wrench to joint forces. They
+    // are zero off the dofs of the two sites' chains, so only those columns are formed and summed
+    // (in ascending dof order, as the dense sums did).
+    site_jacobian_columns(c.robot_site, c.dofs, c.on_r, c.jr.data());
+    site_jacobian_columns(c.arm_site, c.dofs, c.on_a, c.ja.data());
+    const size_t n = c.dofs.size();
     const Eigen::Map<const Vec3> p_r(d->site_xpos + 3 * c.robot_site);
     const Eigen::Map<const Vec3> p_a(d->site_xpos + 3 * c.arm_site);
     const Eigen::Map<const RowMat3> r_r(d->site_xmat + 9 * c.robot_site);
@@ -240,15 +279,15 @@ void Plant::apply_cuffs() {
     // F_A = k (p_R - p_A) + d (v_R - v_A); tau_A = k_r rot + d_r (w_R - w_A).
     Vec6 dv = Vec6::Zero();  // [linear; angular]
     for (int r = 0; r < 6; ++r)
-      for (int v = 0; v < nv; ++v) dv[r] += (jr(r, v) - ja(r, v)) * qvel[v];
+      for (size_t j = 0; j < n; ++j) dv[r] += (c.jr[r * n + j] - c.ja[r * n + j]) * qvel[c.dofs[j]];
     CuffWrench& w = out_.cuff[k];
     w.force = c.params.k_lin * (p_r + r_r * c.offset - p_a) + c.params.d_lin * dv.head<3>();
     w.torque = c.params.k_rot * rot + c.params.d_rot * dv.tail<3>();
     Vec6 wrench;
     wrench << w.force, w.torque;
     // Equal and opposite on the two bodies; the couple of the offset p_R - p_A is neglected.
-    for (int v = 0; v < nv; ++v)
-      for (int r = 0; r < 6; ++r) qfrc[v] += (ja(r, v) - jr(r, v)) * wrench[r];
+    for (size_t j = 0; j < n; ++j)
+      for (int r = 0; r < 6; ++r) qfrc[c.dofs[j]] += (c.ja[r * n + j] - c.jr[r * n + j]) * wrench[r];
   }
 }
 

@@ -572,3 +572,80 @@ TEST(PlantCuffs, StrapAtResetRemovesThePreloadOfAMisalignment) {
 
 }  // namespace
 }  // namespace armrehab::sim
+
+namespace armrehab::sim {
+namespace {
+
+// The cuffs' wrenches and their joint forces, against MuJoCo's dense site Jacobians (mj_jacSite)
+// at a moving, misaligned state: F = k gap + d (J_R - J_A) dq, qfrc = sum (J_A - J_R)' [F; tau].
+// Unstrapped, so the rest offset is zero; with the girdle, so the arm's chain has its slides.
+class CuffJacobians : public ::testing::TestWithParam<RobotKind> {};
+
+TEST_P(CuffJacobians, WrenchesAndJointForcesAreThoseOfMuJoCosDenseJacobians) {
+  PlantConfig config = config_for(GetParam(), true);
+  config.scene.shoulder = model::ShoulderModel::kRhythm;
+  config.scene.strap_at_reset = false;
+  config.sensors.pot_noise = 0.0;
+  Plant plant(config);
+  const mjModel* m = plant.model();
+  const int nv = m->nv;
+  plant.reset_aligned(aligned_postures()[1]);
+  // Move: a few hundred steps under a torque that shakes the robot against the arm.
+  VecN tau = VecN::Zero(plant.n_robot());
+  for (int i = 0; i < 300; ++i) {
+    for (int j = 0; j < plant.n_robot(); ++j) tau[j] = 2.0 * std::sin(0.05 * i + j);
+    plant.step(tau, Vec4(0.3, -0.2, 0.1, 0.4));
+  }
+  // The state the next step's cuffs see: mj_step1 of a copy.
+  model::MjDataPtr copy(mj_makeData(m));
+  mj_copyData(copy.get(), m, plant.data());
+  mj_step1(m, copy.get());
+  plant.step(VecN::Zero(plant.n_robot()), Vec4::Zero());
+  const auto pairs = cuff_sites(GetParam());
+  std::vector<double> jr(6 * nv), ja(6 * nv);
+  Eigen::VectorXd qfrc = Eigen::VectorXd::Zero(nv);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const int r = mj_name2id(m, mjOBJ_SITE, pairs[k].first.c_str());
+    const int a = mj_name2id(m, mjOBJ_SITE, pairs[k].second.c_str());
+    mj_jacSite(m, copy.get(), jr.data(), jr.data() + 3 * nv, r);
+    mj_jacSite(m, copy.get(), ja.data(), ja.data() + 3 * nv, a);
+    Eigen::Matrix<double, 6, 1> dv = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int row = 0; row < 6; ++row)
+      for (int v = 0; v < nv; ++v) dv[row] += (jr[row * nv + v] - ja[row * nv + v]) * copy->qvel[v];
+    const model::CuffParams& p = GetParam() == RobotKind::kEmu ? config.scene.splint
+                                 : k == 0                      ? config.scene.cuff_ua
+                                                               : config.scene.cuff_fa;
+    const Vec3 gap = site_position(copy.get(), r) - site_position(copy.get(), a);
+    const Mat3 e = site_rotation(copy.get(), r) * site_rotation(copy.get(), a).transpose();
+    const Vec3 rot = 0.5 * Vec3(e(2, 1) - e(1, 2), e(0, 2) - e(2, 0), e(1, 0) - e(0, 1));
+    const CuffWrench& w = plant.output().cuff[k];
+    ASSERT_GT(dv.norm(), 1e-3) << "the cuff must be moving for the damping rows to count";
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(w.force[i], p.k_lin * gap[i] + p.d_lin * dv[i], 1e-9);
+      EXPECT_NEAR(w.torque[i], p.k_rot * rot[i] + p.d_rot * dv[3 + i], 1e-9);
+    }
+    Eigen::Matrix<double, 6, 1> wrench;
+    wrench << w.force, w.torque;
+    for (int v = 0; v < nv; ++v)
+      for (int row = 0; row < 6; ++row) qfrc[v] += (ja[row * nv + v] - jr[row * nv + v]) * wrench[row];
+  }
+  // The plant's applied forces hold the cuffs' and the girdle's: compare on the dofs the girdle's
+  // slides do not take.
+  std::vector<bool> slide(nv, false);
+  for (const char* name : {"arm_gh_x", "arm_gh_y", "arm_gh_z"}) {
+    slide[m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, name)]] = true;
+  }
+  int compared = 0;
+  for (int v = 0; v < nv; ++v) {
+    if (slide[v]) continue;
+    EXPECT_NEAR(plant.data()->qfrc_applied[v], qfrc[v], 1e-9 * (1.0 + std::abs(qfrc[v]))) << "dof " << v;
+    ++compared;
+  }
+  EXPECT_GE(compared, 8);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, CuffJacobians, ::testing::Values(RobotKind::kAble, RobotKind::kEmu),
+                         [](const auto& info) { return info.param == RobotKind::kAble ? "Able" : "Emu"; });
+
+}  // namespace
+}  // namespace armrehab::sim

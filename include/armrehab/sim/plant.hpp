@@ -117,7 +117,18 @@ class Plant {
     model::CuffParams params;
     Vec3 offset = Vec3::Zero();      // rest position of the arm site, robot site frame [m]
     Mat3 r_offset = Mat3::Identity();  // rest orientation of the arm site, robot site frame
+    // The dofs either site's Jacobian can be non-zero on (the ancestors of its body), ascending,
+    // and the two Jacobians' columns on them: 6 x dofs.size() each, [translation; rotation].
+    std::vector<int> dofs;
+    std::vector<char> on_r, on_a;  // whether each of dofs is on the robot site's, the arm site's chain
+    std::vector<double> jr, ja;
   };
+  // The dofs mj_jac writes for a point on body b: the ancestors of its first moving body.
+  static std::vector<int> chain_dofs(const mjModel* m, int body);
+  // Columns dofs of the Jacobian of point p on body b (6 x dofs.size(), zero off b's chain), as
+  // mj_jac computes them from cdof and the subtree centre: J_p = c_lin + c_ang x (p - com_root).
+  void site_jacobian_columns(int site, const std::vector<int>& dofs, const std::vector<char>& on,
+                             double* jac) const;
   void strap_cuffs();
   void read_robot_state(VecN& q, VecN& dq) const;
   void write_robot_state(const VecN& q);
@@ -150,9 +161,7 @@ class Plant {
   void apply_girdle();
   void sense_girdle();
   std::vector<Cuff> cuffs_;
-  using RowJac = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>;
   using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-  std::vector<double> jac_r_, jac_a_;  // 6 x nv site Jacobians [translation; rotation]
   VecN tau_max_;
   VecN enc_resolution_;
   VecN q_enc_prev_;
