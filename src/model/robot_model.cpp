@@ -134,6 +134,26 @@ RobotModel build_robot_model(ChainKind kind, const SceneSpec& spec, const ModelE
     for (int i = 0; i < m->nsite; ++i) mju_quat2Mat(r.site_rot.data() + 9 * i, m->site_quat + 4 * i);
     r.geom_rot.assign(9 * m->ngeom, 0.0);
     for (int i = 0; i < m->ngeom; ++i) mju_quat2Mat(r.geom_rot.data() + 9 * i, m->geom_quat + 4 * i);
+    auto identity = [](const double* R) {
+      for (int k = 0; k < 9; ++k)
+        if (R[k] != ((k == 0 || k == 4 || k == 8) ? 1.0 : 0.0)) return false;
+      return true;
+    };
+    for (int b = 0; b < m->nbody; ++b) {
+      r.body_rot_identity.push_back(identity(r.body_rot.data() + 9 * b) ? 1 : 0);
+      r.body_irot_identity.push_back(identity(r.body_irot.data() + 9 * b) ? 1 : 0);
+    }
+    for (int i = 0; i < m->nsite; ++i) r.site_rot_identity.push_back(identity(r.site_rot.data() + 9 * i) ? 1 : 0);
+    for (int j = 0; j < m->njnt; ++j) {
+      const double* a = m->jnt_axis + 3 * j;
+      const double* p = m->jnt_pos + 3 * j;
+      int k = -1;
+      for (int i = 0; i < 3; ++i) {
+        if ((a[i] == 1.0 || a[i] == -1.0) && a[(i + 1) % 3] == 0.0 && a[(i + 2) % 3] == 0.0) k = i;
+      }
+      r.jnt_axis_k.push_back(k);
+      r.jnt_pos_zero.push_back(p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0 ? 1 : 0);
+    }
   }
   // Recompute the constants that derive from the (possibly perturbed) masses.
   MjDataPtr scratch(mj_makeData(m));
@@ -175,6 +195,8 @@ void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* x
 void place_object(const double* xmat, const double* xpos, int body, const double* pos, const double* rot,
                   double* p, double* r);
 void mul3(const double* A, const double* B, double* C);
+void mul3_or_copy(const double* A, const double* B, bool b_identity, double* C);
+void rotate(const double* R, const double* x, double* y);
 
 // MuJoCo's qpos for the chain at q with the passive angles qp: qpos = T q, the passive joints at
 // qp, the GH slides on the rhythm. All chain joints are hinges or slides, so qpos and dof indices
@@ -204,10 +226,14 @@ void write_qpos(const RobotModel& model, RobotData& data) {
     data.geoms_current = true;
   } else {
     kinematics_of_bodies(model, d->qpos, d->xmat, d->xpos, d->xipos, d->xanchor, d->xaxis);
-    for (int b = 0; b < m->nbody; ++b) mul3(d->xmat + 9 * b, model.body_irot.data() + 9 * b, d->ximat + 9 * b);
+    for (int b = 0; b < m->nbody; ++b) {
+      mul3_or_copy(d->xmat + 9 * b, model.body_irot.data() + 9 * b, model.body_irot_identity[b], d->ximat + 9 * b);
+    }
     for (int i = 0; i < m->nsite; ++i) {
-      place_object(d->xmat, d->xpos, m->site_bodyid[i], m->site_pos + 3 * i, model.site_rot.data() + 9 * i,
-                   d->site_xpos + 3 * i, d->site_xmat + 9 * i);
+      const int b = m->site_bodyid[i];
+      rotate(d->xmat + 9 * b, m->site_pos + 3 * i, d->site_xpos + 3 * i);
+      for (int k = 0; k < 3; ++k) d->site_xpos[3 * i + k] += d->xpos[3 * b + k];
+      mul3_or_copy(d->xmat + 9 * b, model.site_rot.data() + 9 * i, model.site_rot_identity[i], d->site_xmat + 9 * i);
     }
     data.geoms_current = false;
   }
@@ -362,13 +388,36 @@ void gravity_by_subtrees(const mjModel* m, const double* xipos, const double* xa
 }
 
 // y = R x, R row-major 3 x 3.
-inline void rotate(const double* R, const double* x, double* y) {
+void rotate(const double* R, const double* x, double* y) {
   for (int i = 0; i < 3; ++i) y[i] = R[3 * i] * x[0] + R[3 * i + 1] * x[1] + R[3 * i + 2] * x[2];
 }
 // C = A B, 3 x 3 row-major; C may not alias A or B.
 void mul3(const double* A, const double* B, double* C) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+}
+
+// C = A B, or C = A when B is the identity.
+void mul3_or_copy(const double* A, const double* B, bool b_identity, double* C) {
+  if (b_identity) {
+    for (int k = 0; k < 9; ++k) C[k] = A[k];
+  } else {
+    mul3(A, B, C);
+  }
+}
+
+// R <- R B for B = Rot(e_k, t) (a hinge about +-e_k, B formed by Rodrigues): column k of R is
+// scaled by B_kk, and the other two are combined by B's 2 x 2 block, each sum in index order,
+// so that the result is the full product's without the terms that are exact zeros.
+void turn_about_axis(double* R, const double* B, int k) {
+  const int i1 = k == 0 ? 1 : 0, i2 = k == 2 ? 1 : 2;  // the other two indices, ascending
+  for (int r = 0; r < 3; ++r) {
+    double* row = R + 3 * r;
+    const double a1 = row[i1], a2 = row[i2];
+    row[k] = row[k] * B[3 * k + k];
+    row[i1] = a1 * B[3 * i1 + i1] + a2 * B[3 * i2 + i1];
+    row[i2] = a1 * B[3 * i1 + i2] + a2 * B[3 * i2 + i2];
+  }
 }
 
 // The bodies' frames (xmat row-major 3 x 3 and xpos per body), centres, and the joints' anchors and
@@ -385,18 +434,28 @@ void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* x
     const double* P = xmat + 9 * parent;
     double* R = xmat + 9 * b;
     double* x = xpos + 3 * b;
-    mul3(P, model.body_rot.data() + 9 * b, R);
+    mul3_or_copy(P, model.body_rot.data() + 9 * b, model.body_rot_identity[b], R);
     rotate(P, m->body_pos + 3 * b, x);
     for (int k = 0; k < 3; ++k) x[k] += xpos[3 * parent + k];
     for (int n = 0; n < m->body_jntnum[b]; ++n) {
       const int j = m->body_jntadr[b] + n;
       const double* a = m->jnt_axis + 3 * j;
       const double* pj = m->jnt_pos + 3 * j;
+      const bool at_origin = model.jnt_pos_zero[j] != 0;
+      const int ak = model.jnt_axis_k[j];
       double* anchor = xanchor + 3 * j;
       double* axis = xaxis + 3 * j;
-      rotate(R, pj, anchor);
-      for (int k = 0; k < 3; ++k) anchor[k] += x[k];
-      rotate(R, a, axis);
+      if (at_origin) {
+        for (int k = 0; k < 3; ++k) anchor[k] = x[k];
+      } else {
+        rotate(R, pj, anchor);
+        for (int k = 0; k < 3; ++k) anchor[k] += x[k];
+      }
+      if (ak >= 0) {
+        for (int k = 0; k < 3; ++k) axis[k] = R[3 * k + ak] * a[ak];
+      } else {
+        rotate(R, a, axis);
+      }
       const double t = qpos[m->jnt_qposadr[j]] - m->qpos0[m->jnt_qposadr[j]];
       if (m->jnt_type[j] == mjJNT_SLIDE) {
         for (int k = 0; k < 3; ++k) x[k] += axis[k] * t;
@@ -407,12 +466,20 @@ void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* x
       const double rot[9] = {c + u * a[0] * a[0],        u * a[0] * a[1] - s * a[2], u * a[0] * a[2] + s * a[1],
                              u * a[1] * a[0] + s * a[2], c + u * a[1] * a[1],        u * a[1] * a[2] - s * a[0],
                              u * a[2] * a[0] - s * a[1], u * a[2] * a[1] + s * a[0], c + u * a[2] * a[2]};
-      double turned[9];
-      mul3(R, rot, turned);
-      for (int k = 0; k < 9; ++k) R[k] = turned[k];
-      double arm[3];
-      rotate(R, pj, arm);
-      for (int k = 0; k < 3; ++k) x[k] = anchor[k] - arm[k];
+      if (ak >= 0) {
+        turn_about_axis(R, rot, ak);
+      } else {
+        double turned[9];
+        mul3(R, rot, turned);
+        for (int k = 0; k < 9; ++k) R[k] = turned[k];
+      }
+      if (at_origin) {
+        for (int k = 0; k < 3; ++k) x[k] = anchor[k];
+      } else {
+        double arm[3];
+        rotate(R, pj, arm);
+        for (int k = 0; k < 3; ++k) x[k] = anchor[k] - arm[k];
+      }
     }
     rotate(R, m->body_ipos + 3 * b, xipos + 3 * b);
     for (int k = 0; k < 3; ++k) xipos[3 * b + k] += x[k];

@@ -277,17 +277,24 @@ void Plant::apply_cuffs() {
     const Mat3 e = r_r * c.r_offset * r_a.transpose();
     const Vec3 rot = 0.5 * Vec3(e(2, 1) - e(1, 2), e(0, 2) - e(2, 0), e(1, 0) - e(0, 1));
     // F_A = k (p_R - p_A) + d (v_R - v_A); tau_A = k_r rot + d_r (w_R - w_A).
-    Vec6 dv = Vec6::Zero();  // [linear; angular]
-    for (int r = 0; r < 6; ++r)
-      for (size_t j = 0; j < n; ++j) dv[r] += (c.jr[r * n + j] - c.ja[r * n + j]) * qvel[c.dofs[j]];
+    // Each row's sum runs over the dofs in ascending order; the six rows advance together.
+    double dv_sum[6] = {0, 0, 0, 0, 0, 0};  // [linear; angular]
+    for (size_t j = 0; j < n; ++j) {
+      const double dq = qvel[c.dofs[j]];
+      for (int r = 0; r < 6; ++r) dv_sum[r] += (c.jr[r * n + j] - c.ja[r * n + j]) * dq;
+    }
+    const Eigen::Map<const Vec6> dv(dv_sum);
     CuffWrench& w = out_.cuff[k];
     w.force = c.params.k_lin * (p_r + r_r * c.offset - p_a) + c.params.d_lin * dv.head<3>();
     w.torque = c.params.k_rot * rot + c.params.d_rot * dv.tail<3>();
     Vec6 wrench;
     wrench << w.force, w.torque;
     // Equal and opposite on the two bodies; the couple of the offset p_R - p_A is neglected.
-    for (size_t j = 0; j < n; ++j)
-      for (int r = 0; r < 6; ++r) qfrc[c.dofs[j]] += (c.ja[r * n + j] - c.jr[r * n + j]) * wrench[r];
+    for (size_t j = 0; j < n; ++j) {
+      double f = qfrc[c.dofs[j]];
+      for (int r = 0; r < 6; ++r) f += (c.ja[r * n + j] - c.jr[r * n + j]) * wrench[r];
+      qfrc[c.dofs[j]] = f;
+    }
   }
 }
 

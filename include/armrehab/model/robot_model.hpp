@@ -61,6 +61,11 @@ struct RobotModel {
   std::vector<double> body_irot;  // each body's inertial frame in its frame (body_iquat), 9 x nbody
   std::vector<double> site_rot;   // each site's frame in its body's (site_quat), 9 x nsite
   std::vector<double> geom_rot;   // each geom's frame in its body's (geom_quat), 9 x ngeom
+  // The same rotations' structure, so that the kinematics skip the products by 0 and 1 (the
+  // results are those of the full products; only the sign of an exact zero may differ):
+  std::vector<char> body_rot_identity, body_irot_identity, site_rot_identity;  // (nbody, nbody, nsite)
+  std::vector<int> jnt_axis_k;      // k when a joint's axis is +-e_k exactly, else -1 (njnt)
+  std::vector<char> jnt_pos_zero;   // whether a joint's anchor is its body's origin (njnt)
 };
 
 // Per-model scratch and results; sized once by make_data(), never reallocated.
