@@ -108,6 +108,8 @@ ReachingSubject::ReachingSubject(const model::RobotModel& arm, const ReachPlan& 
     for (int v = 0; v < m->nv; ++v)
       if (arm.T(v, i) != 0.0) dof[i] = v;
   model::RobotData gd = model::make_data(arm);  // the gravity part alone, for gravity_fraction
+  std::vector<Vec3> gh(arm.has_girdle ? n + 2 : 0);  // the GH slides on the rhythm at each q
+  for (size_t k = 0; k < gh.size(); ++k) gh[k] = model::gh_offset(arm.rhythm, q[k]);
   for (size_t k = 0; k < n; ++k) {
     const sim::Vec4 qk = q[k + 1];
     const sim::Vec4 dqk = (q[k + 2] - q[k]) / (2 * h_);
@@ -121,8 +123,9 @@ ReachingSubject::ReachingSubject(const model::RobotModel& arm, const ReachPlan& 
     }
     // The GH slides move with the arm on the rhythm (differences on the same grid).
     if (arm.has_girdle) {
-      const Vec3 s0 = model::gh_offset(arm.rhythm, q[k]), s1 = model::gh_offset(arm.rhythm, qk),
-                 s2 = model::gh_offset(arm.rhythm, q[k + 2]);
+      const Vec3& s0 = gh[k];
+      const Vec3& s1 = gh[k + 1];
+      const Vec3& s2 = gh[k + 2];
       for (int j = 0; j < 3; ++j) {
         const int v = arm.girdle_dof[j];
         d->qpos[v] = s1[j];

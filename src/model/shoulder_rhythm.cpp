@@ -372,7 +372,7 @@ std::optional<Vec4> chain_ik(const ChainGeometry& g, const ShoulderRhythm& r, co
   for (int k = 0; k < 100; ++k) {
     const auto q = chain_ik(g, p - s, phi);
     if (!q) return std::nullopt;
-    const Vec3 next = gh_offset(r, *q);
+    const Vec3 next = gh_offset_of(r, *q);  // gh_offset() without its memo: each q is new here
     if ((next - s).norm() < 1e-10) return chain_ik(g, p - next, phi);
     s = next;
   }

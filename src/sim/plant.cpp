@@ -243,10 +243,7 @@ void Plant::site_jacobian_columns(int site, const std::vector<int>& dofs, const 
   for (size_t k = 0; k < n; ++k) {
     const int v = dofs[k];
     const double* c = d->cdof + 6 * v;  // [rotation; translation]
-    if (!on[k]) {
-      for (int row = 0; row < 6; ++row) jac[row * n + k] = 0.0;
-      continue;
-    }
+    if (!on[k]) continue;  // a column off the site's chain stays as construction zeroed it
     jac[0 * n + k] = c[3] + (c[1] * r[2] - c[2] * r[1]);
     jac[1 * n + k] = c[4] + (c[2] * r[0] - c[0] * r[2]);
     jac[2 * n + k] = c[5] + (c[0] * r[1] - c[1] * r[0]);

@@ -125,8 +125,9 @@ class Plant {
   };
   // The dofs mj_jac writes for a point on body b: the ancestors of its first moving body.
   static std::vector<int> chain_dofs(const mjModel* m, int body);
-  // Columns dofs of the Jacobian of point p on body b (6 x dofs.size(), zero off b's chain), as
-  // mj_jac computes them from cdof and the subtree centre: J_p = c_lin + c_ang x (p - com_root).
+  // Columns dofs of the site's Jacobian (6 x dofs.size()), as mj_jac computes them from cdof and
+  // the subtree centre: J_p = c_lin + c_ang x (p - com_root). Only the columns on the site's chain
+  // (on) are written; the others are zero from construction and stay so.
   void site_jacobian_columns(int site, const std::vector<int>& dofs, const std::vector<char>& on,
                              double* jac) const;
   void strap_cuffs();
