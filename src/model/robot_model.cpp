@@ -313,6 +313,7 @@ void site_jacobian(const mjModel* m, const mjData* d, int site, double* jac) {
 }  // namespace
 
 const Mat3N& frame_jacobian(const RobotModel& model, RobotData& data, int site) {
+  if (data.jacobian_of == data.configurations && data.jacobian_site == site && data.configurations > 0) return data.J;
   const mjModel* m = model.mj.get();
   const int nv = m->nv;
   if (!model.body_rot.empty()) {
@@ -336,6 +337,8 @@ const Mat3N& frame_jacobian(const RobotModel& model, RobotData& data, int site) 
       for (int i = 0; i < 4; ++i)
         for (int k = 0; k < 3; ++k) data.J(r, i) += data.jac_buf[r * nv + model.girdle_dof[k]] * jg(k, i);
   }
+  data.jacobian_of = data.configurations;
+  data.jacobian_site = site;
   return data.J;
 }
 

@@ -119,6 +119,37 @@ TEST_P(RobotModelChain, FrameJacobianEqualsFiniteDifferencesOfFramePosition) {
   }
 }
 
+// frame_jacobian() keeps the J it wrote for the configuration and site it was asked: a second call
+// returns it, another site or a new configuration (also set_passive()) computes afresh, and every
+// answer equals the one a fresh data computes at the same configuration, bit for bit.
+TEST_P(RobotModelChain, FrameJacobianAskedAgainIsTheJacobianOfAFreshData) {
+  std::mt19937_64 rng(14);
+  RobotData fresh = make_data(rm_);
+  auto fresh_jacobian = [&](const VecN& q, const VecN& qp, int site) {
+    fresh.qp = qp;
+    set_configuration(rm_, fresh, q);
+    return Mat3N(frame_jacobian(rm_, fresh, site));
+  };
+  for (int trial = 0; trial < 20; ++trial) {
+    random_passive(rm_, rd_, rng);
+    const VecN q = random_q(rm_, rng);
+    set_configuration(rm_, rd_, q);
+    for (const int site : sites()) {
+      const Mat3N first = frame_jacobian(rm_, rd_, site);
+      const Mat3N again = frame_jacobian(rm_, rd_, site);
+      const Mat3N expected = fresh_jacobian(q, rd_.qp, site);
+      EXPECT_EQ(first, expected);
+      EXPECT_EQ(again, expected);
+    }
+    if (rm_.n_passive > 0) {
+      // The passive angles move: the same q is a new configuration.
+      const VecN q_passive = VecN::Constant(rm_.n_passive, 0.1 * (trial + 1));
+      set_passive(rm_, rd_, q_passive);
+      EXPECT_EQ(frame_jacobian(rm_, rd_, rm_.site_ee), fresh_jacobian(q, q_passive, rm_.site_ee));
+    }
+  }
+}
+
 // g = dV/dq: the torque that holds the chain is the gradient of the potential energy. For the
 // EMU the passive wrist is held at its angles while q varies, as it is in gravity().
 TEST_P(RobotModelChain, GravityEqualsTheGradientOfPotentialEnergy) {

@@ -88,6 +88,8 @@ struct RobotData {
   VecN qp_set;             // the passive angles the last set_configuration() applied (n_passive)
   long configurations = 0;  // set_configuration() and set_passive() calls so far
   long gravity_of = -1;     // `configurations` when gravity() last wrote g
+  long jacobian_of = -1;    // `configurations` when frame_jacobian() last wrote J, and its site:
+  int jacobian_site = -1;   // a second call at the same configuration returns J as it is
   bool com_current = false;  // mj's com-based quantities (cinert, cdof) are those of its positions
   bool geoms_current = false;  // mj's geom frames are those of its positions
 };
@@ -124,7 +126,8 @@ void ensure_geoms(const RobotModel& model, RobotData& data);
 // gravity() sums each subtree's mass and centre from the kinematics: for a hinge dof with axis a
 // at anchor p, g_mj = -a . ((c - m p) x g0) with m the subtree's mass and c its mass-weighted
 // centre, for a slide -a . (m g0); equal to MuJoCo's RNE at rest to rounding, in a tenth of its
-// work (models.md). A chain with a ball or free joint takes the RNE.
+// work (models.md). A chain with a ball or free joint takes the RNE. frame_jacobian() asked again
+// for the same site at the same configuration returns the J it wrote (same bits, no work).
 const Vec3& frame_position(const RobotModel& model, RobotData& data, int site);
 const Mat3N& frame_jacobian(const RobotModel& model, RobotData& data, int site);
 const VecN& gravity(const RobotModel& model, RobotData& data);
