@@ -193,10 +193,9 @@ bool same_bits(const VecN& a, const VecN& b) {
 void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* xmat, double* xpos, double* xipos,
                           double* xanchor, double* xaxis);
 void place_object(const double* xmat, const double* xpos, int body, const double* pos, const double* rot,
-                  double* p, double* r);
+                  bool rot_identity, double* p, double* r);
 void mul3(const double* A, const double* B, double* C);
 void mul3_or_copy(const double* A, const double* B, bool b_identity, double* C);
-void rotate(const double* R, const double* x, double* y);
 
 // MuJoCo's qpos for the chain at q with the passive angles qp: qpos = T q, the passive joints at
 // qp, the GH slides on the rhythm. All chain joints are hinges or slides, so qpos and dof indices
@@ -230,10 +229,8 @@ void write_qpos(const RobotModel& model, RobotData& data) {
       mul3_or_copy(d->xmat + 9 * b, model.body_irot.data() + 9 * b, model.body_irot_identity[b], d->ximat + 9 * b);
     }
     for (int i = 0; i < m->nsite; ++i) {
-      const int b = m->site_bodyid[i];
-      rotate(d->xmat + 9 * b, m->site_pos + 3 * i, d->site_xpos + 3 * i);
-      for (int k = 0; k < 3; ++k) d->site_xpos[3 * i + k] += d->xpos[3 * b + k];
-      mul3_or_copy(d->xmat + 9 * b, model.site_rot.data() + 9 * i, model.site_rot_identity[i], d->site_xmat + 9 * i);
+      place_object(d->xmat, d->xpos, m->site_bodyid[i], m->site_pos + 3 * i, model.site_rot.data() + 9 * i,
+                   model.site_rot_identity[i], d->site_xpos + 3 * i, d->site_xmat + 9 * i);
     }
     data.geoms_current = false;
   }
@@ -270,7 +267,7 @@ void ensure_geoms(const RobotModel& model, RobotData& data) {
   const mjModel* m = model.mj.get();
   mjData* d = data.mj.get();
   for (int i = 0; i < m->ngeom; ++i) {
-    place_object(d->xmat, d->xpos, m->geom_bodyid[i], m->geom_pos + 3 * i, model.geom_rot.data() + 9 * i,
+    place_object(d->xmat, d->xpos, m->geom_bodyid[i], m->geom_pos + 3 * i, model.geom_rot.data() + 9 * i, false,
                  d->geom_xpos + 3 * i, d->geom_xmat + 9 * i);
   }
   data.geoms_current = true;
@@ -391,7 +388,7 @@ void gravity_by_subtrees(const mjModel* m, const double* xipos, const double* xa
 }
 
 // y = R x, R row-major 3 x 3.
-void rotate(const double* R, const double* x, double* y) {
+inline void rotate(const double* R, const double* x, double* y) {
   for (int i = 0; i < 3; ++i) y[i] = R[3 * i] * x[0] + R[3 * i + 1] * x[1] + R[3 * i + 2] * x[2];
 }
 // C = A B, 3 x 3 row-major; C may not alias A or B.
@@ -489,12 +486,13 @@ void kinematics_of_bodies(const RobotModel& model, const double* qpos, double* x
   }
 }
 
-// An object's world frame from its body's and its fixed offset: p = x_b + R_b pos, R = R_b rot.
+// An object's world frame from its body's and its fixed offset: p = x_b + R_b pos, R = R_b rot
+// (R = R_b when rot is the identity).
 void place_object(const double* xmat, const double* xpos, int body, const double* pos, const double* rot,
-                  double* p, double* r) {
+                  bool rot_identity, double* p, double* r) {
   rotate(xmat + 9 * body, pos, p);
   for (int k = 0; k < 3; ++k) p[k] += xpos[3 * body + k];
-  mul3(xmat + 9 * body, rot, r);
+  mul3_or_copy(xmat + 9 * body, rot, rot_identity, r);
 }
 
 // g = T' g_mj.
