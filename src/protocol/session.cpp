@@ -128,7 +128,9 @@ Session::Session(const SessionConfig& c, const SessionParts& parts)
   if (!c.with_subject) {
     subject_.reset();
   } else if (parts.subject) {
+    const std::int64_t t0 = sim::WorkTally::now_ns();
     subject_ = parts.subject(arm_model_);
+    sim::add_subject_setup(sim::WorkTally::now_ns() - t0);
   } else {
     subject_ = std::make_unique<human::PostureSubject>(arm_model_, q0, sp);
   }

@@ -334,8 +334,11 @@ StepStatus Plant::step(const VecN& tau_robot, const Vec4& tau_arm) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   StepStatus status = StepStatus::kOk;
-  tally_.count_step();
+  // One step in WorkTally::kSampleEvery is timed: t0..t1 and t2..t3 MuJoCo, the rest the plant's own.
+  const bool timed = tally_.count_step();
+  const std::int64_t t0 = timed ? WorkTally::now_ns() : 0;
   mj_step1(m, d);
+  const std::int64_t t1 = timed ? WorkTally::now_ns() : 0;
   mju_zero(d->qfrc_applied, m->nv);
   apply_cuffs();
   if (has_girdle_) apply_girdle();
@@ -374,12 +377,15 @@ StepStatus Plant::step(const VecN& tau_robot, const Vec4& tau_arm) {
   if (site_wrist_ >= 0) out_.p_wrist = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_wrist_);
   if (site_elbow_ >= 0) out_.p_elbow = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_elbow_);
   if (site_shoulder_ >= 0) out_.p_shoulder = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_shoulder_);
+  const std::int64_t t2 = timed ? WorkTally::now_ns() : 0;
   mj_step2(m, d);
+  const std::int64_t t3 = timed ? WorkTally::now_ns() : 0;
   if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQPOS].number > 0 ||
       d->warning[mjWARN_BADQVEL].number > 0) {
     status = StepStatus::kSimulationWarning;
   }
   sense(false);
+  if (timed) tally_.add_step_sample((t1 - t0) + (t3 - t2), (t2 - t1) + (WorkTally::now_ns() - t3));
   return status;
 }
 

@@ -25,14 +25,31 @@ assert abs(j["ratio"] - j["wall_s"] / j["floor_s"]) < 1e-9 * j["ratio"]
 assert j["bare_us_per_step"] > 0'
 check_json "the profile has every entry and the busy time adds up" '
 p = j["profile_worker_s"]
-assert set(p) == {"physics_bare", "compile", "subject", "store", "executive_and_rest", "idle"}, p
-# Measured entries are non-negative. The subject time is extrapolated from one step in 64, so
-# the residual executive_and_rest of a tiny run can fall below zero by at most that estimate.
-assert all(v >= 0 for k, v in p.items() if k not in ("idle", "executive_and_rest")), p
-assert p["executive_and_rest"] >= -p["subject"], p
+assert set(p) == {"physics_bare", "physics_in_study_excess", "plant_models", "subject", "subject_setup",
+                  "compile", "store", "executive_and_rest", "idle"}, p
+# Measured entries are non-negative; the in-study excess is a difference of two measurements. The
+# plant and subject times are extrapolated from one step in 63, so the residual executive_and_rest
+# of a tiny run can fall below zero by at most those estimates.
+assert all(v >= 0 for k, v in p.items() if k not in ("idle", "executive_and_rest", "physics_in_study_excess")), p
+assert p["plant_models"] > 0, p
+assert p["executive_and_rest"] >= -(p["subject"] + p["plant_models"] + abs(p["physics_in_study_excess"])), p
 total = sum(p.values())
 assert abs(total - j["wall_s"] * j["workers"]) < 1e-6 * total + 1e-6, (total, j["wall_s"])'
+check_json "the bare step on as many threads as workers, and alone; the step timed in the study" '
+n, wk, p = j["plant_steps"], j["workers"], j["profile_worker_s"]
+assert j["bare_threads"] == wk == 2, j
+assert j["bare_alone_us_per_step"] > 0 and j["in_study_us_per_step"] > 0, j
+assert abs(j["ratio_alone"] - j["wall_s"] * wk / (n * j["bare_alone_us_per_step"] * 1e-6)) < 1e-9 * j["ratio_alone"]
+mj = n * j["in_study_us_per_step"] * 1e-6
+assert abs(mj - (p["physics_bare"] + p["physics_in_study_excess"])) < 1e-9 * mj, (mj, p)
+assert abs(j["ratio_in_study"] - j["wall_s"] * wk / mj) < 1e-9 * j["ratio_in_study"]
+models = mj + p["plant_models"] + p["subject"] + p["subject_setup"]
+assert abs(j["ratio_models_only"] - models / p["physics_bare"]) < 1e-9 * j["ratio_models_only"]
+# Not a speed claim: the sampled step is the same work as the bare one, so within a wide factor.
+assert 0.5 < j["in_study_us_per_step"] / j["bare_us_per_step"] < 3, j
+for s in j["scenes"].values(): assert s["bare_alone_us_per_step"] > 0, s'
 check_json "each distinct model compiled once: 2 subjects x 3 models" \
   'assert j["model_cache"]["misses"] == 6 and j["model_cache"]["hits"] == 4 * 3 - 6, j["model_cache"]'
 expect_error "unknown study is one error line" bench floor --study nosuch --json
+expect_error "too few bare steps is one error line" bench floor --study interaction --config "$tmp/s.yaml" --bare-steps 5000
 finish
