@@ -14,14 +14,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Checks that latch Fault, then those that latch ProtectiveStop, each in priority order: when
-// several fail on one tick, the first one names the transition.
+// several fail on one tick, the first one names the transition. The sensors' own checks come
+// before the limits computed from the sensors: a drive's velocity is differenced from its counts,
+// so an encoder jump over a bus is also a velocity far over its limit on the same tick, and the
+// stop must be the sensor cause's, whose output holds gravity (is_sensor_cause), not
+// tau_gravity - D dq from the jumped q and dq.
 constexpr Cause kFaultChecks[] = {Cause::kDriveFault,   Cause::kDriveEmcy, Cause::kDriveHeartbeat,
                                    Cause::kTpdoMissing,  Cause::kReadTimeout, Cause::kNonFiniteSensor,
                                    Cause::kActuatorFault};
 constexpr Cause kProtectiveChecks[] = {
-    Cause::kNonFiniteCommand, Cause::kNotHomed,    Cause::kPositionLimit, Cause::kVelocityLimit,
-    Cause::kEeSpeed,          Cause::kCuffForce,   Cause::kEncoderJump,   Cause::kStaleSensor,
-    Cause::kPotDisagreement,  Cause::kTorqueLimit, Cause::kMomentumResidual, Cause::kOuterWatchdog,
+    Cause::kNonFiniteCommand, Cause::kNotHomed,       Cause::kEncoderJump,   Cause::kStaleSensor,
+    Cause::kPotDisagreement,  Cause::kPositionLimit,  Cause::kVelocityLimit, Cause::kEeSpeed,
+    Cause::kCuffForce,        Cause::kTorqueLimit,    Cause::kMomentumResidual, Cause::kOuterWatchdog,
     Cause::kHeartbeatLoss,    Cause::kOverrunBudget};
 
 constexpr int idx(Cause c) { return static_cast<int>(c); }

@@ -37,6 +37,10 @@ struct TripCase {
   double value;
   double limit;
   std::function<void(SafetyInput&, VecN&, int)> apply;  // tick k = 1..ticks
+  // The posture the supervisor is enabled at (nominal() if empty): a limit is reached from near
+  // it, since a step of more than encoder_jump_max in one tick is an encoder jump, which the
+  // sensor's check names first.
+  std::function<void(SafetyInput&)> start = nullptr;
 };
 
 std::vector<TripCase> trip_cases() {
@@ -44,9 +48,9 @@ std::vector<TripCase> trip_cases() {
   using S = SafetyState;
   return {
       {"position_high", false, 1, Cause::kPositionLimit, S::kProtectiveStop, 1, 1.52, 1.5,
-       [](SafetyInput& in, VecN&, int) { in.q[1] = 1.52; }},
+       [](SafetyInput& in, VecN&, int) { in.q[1] = 1.52; }, [](SafetyInput& in) { in.q[1] = 1.5; }},
       {"position_low", false, 1, Cause::kPositionLimit, S::kProtectiveStop, 3, -0.01, 0.0,
-       [](SafetyInput& in, VecN&, int) { in.q[3] = -0.01; }},
+       [](SafetyInput& in, VecN&, int) { in.q[3] = -0.01; }, [](SafetyInput& in) { in.q[3] = 0.0; }},
       {"velocity", false, 1, Cause::kVelocityLimit, S::kProtectiveStop, 2, -3.4, -3.0,
        [](SafetyInput& in, VecN&, int) { in.dq[2] = -3.4; }},
       {"ee_speed", false, 1, Cause::kEeSpeed, S::kProtectiveStop, -1, 1.6, 1.5,
@@ -128,10 +132,12 @@ TEST(SupervisorChecks, EachTripsWithItsCauseOnTheStatedTickAndLogsOneEvent) {
   for (const TripCase& c : trip_cases()) {
     SCOPED_TRACE(c.name);
     const SafetyLimits L = test_limits(c.pots);
+    SafetyInput start = nominal();
+    if (c.start) c.start(start);
     Supervisor s;
-    enable(s, L);
+    enable(s, L, start);
     for (int k = 1; k <= c.ticks; ++k) {
-      SafetyInput in = nominal();
+      SafetyInput in = start;
       in.t = 10.0 + k * L.inner_dt;
       VecN tau = VecN::Zero(L.n);
       c.apply(in, tau, k);
@@ -155,7 +161,7 @@ TEST(SupervisorChecks, EachTripsWithItsCauseOnTheStatedTickAndLogsOneEvent) {
     expect_same(e.limit, c.limit);
     // The condition persists: still one event, still stopped.
     for (int k = 0; k < 20; ++k) {
-      SafetyInput in = nominal();
+      SafetyInput in = start;
       VecN tau = VecN::Zero(L.n);
       c.apply(in, tau, c.ticks + 1 + k);
       expect_bounded(s.update(in, tau), L);
@@ -381,6 +387,31 @@ TEST(SupervisorOutput, SensorCauseStopHoldsGravityFromBeforeTheTrip) {
   for (int k = 0; k < 100; ++k) s.update(jumped, VecN::Zero(4));
   const VecN out = s.output();
   for (int i = 0; i < L.n; ++i) EXPECT_NEAR(out[i], held[i], 1e-12);
+}
+
+// Over a bus the velocity is differenced from the counts, so an encoder jump is also a velocity far
+// over dq_max (and possibly a position past its limit) on the same tick. The sensor's own check
+// names the stop, and the output holds gravity: not tau_gravity - D dq from the spurious dq.
+TEST(SupervisorOutput, AnEncoderJumpWithItsDifferencedVelocityStopsOnTheJumpAndHoldsGravity) {
+  const SafetyLimits L = test_limits();
+  const SafetyInput in = nominal();
+  const VecN held = in.tau_gravity;
+  for (const double jump : {0.5, 1.2}) {  // 1.2 rad also puts q[2] past q_max (1.2 + 0.25)
+    Supervisor t;
+    enable(t, L, in);
+    t.update(in, VecN::Zero(4));
+    SafetyInput jumped = in;
+    jumped.q[2] += jump;
+    jumped.dq[2] = jump / L.inner_dt;  // the counts' difference quotient: 500 or 1200 rad/s
+    jumped.tau_gravity = vec({-4.0, 9.0, 3.0, 0.0});
+    t.update(jumped, VecN::Zero(4));
+    ASSERT_EQ(t.state(), SafetyState::kProtectiveStop);
+    EXPECT_EQ(t.stop_cause(), Cause::kEncoderJump) << safety::to_string(t.stop_cause()) << ", jump " << jump;
+    for (int k = 0; k < 100; ++k) t.update(jumped, VecN::Zero(4));
+    // After the ramp: the gravity held from before the jump, where the damped stop would have
+    // commanded tau_gravity - D dq = 3 - 2 x 500 N m on joint 2 (bounded only by tau_max).
+    for (int i = 0; i < L.n; ++i) EXPECT_NEAR(t.output()[i], held[i], 1e-12) << "joint " << i << ", jump " << jump;
+  }
 }
 
 TEST(SupervisorOutput, EscalationToFaultRestartsTheRampFromTheCurrentOutput) {
