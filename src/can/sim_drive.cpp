@@ -138,7 +138,7 @@ void SimDrive::on_sync(double, FrameBatch& out) {
     p.has_pending = false;
   }
   // CST: the target torque, limited by 0x6072, in operation enabled only.
-  if (state_ == PowerState::kOperationEnabled && mode_ == cia402::kModeCyclicSynchronousTorque) {
+  if (state_ == PowerState::kOperationEnabled && mode_ == cia402::kModeCyclicSynchronousTorque && !dead_motor_) {
     const int lim = max_torque_;
     applied_ = static_cast<std::int16_t>(std::clamp<int>(target_torque_, -lim, lim));
   } else {

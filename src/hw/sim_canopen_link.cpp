@@ -51,9 +51,20 @@ void SimCanopenLink::feedback() {
   const sim::PlantOutput& out = plant_.output();
   const int n = plant_.n_robot();
   const bool pots = out.q_pot.size() >= n;
+  // An encoder jump: the position actual jumps by kJump once, from the first SYNC sampled at or
+  // after the fault, and keeps the offset (as on SimHardware).
+  if (faults_) {
+    if (const rt::Fault* f = faults_->active(rt::FaultType::kEncoderJump, out.t); f && f->joint < n) {
+      if (faults_->fire_once(rt::FaultType::kEncoderJump, out.t)) {
+        jump_joint_ = f->joint;
+        jump_counts_ += std::round(rad_to_counts(config_.joints[f->joint], rt::kJump));
+      }
+    }
+  }
   for (int i = 0; i < n; ++i) {
     const JointDrive& j = config_.joints[i];
     double counts = std::round(rad_to_counts(j, out.q_enc[i] - enc0_[i]));
+    if (i == jump_joint_) counts += jump_counts_;
     // A frozen encoder: the drive reports the position of the fault's start from then on.
     if (faults_) {
       if (const rt::Fault* f = faults_->active(rt::FaultType::kFrozenEncoder, out.t); f && f->joint == i) {
@@ -98,6 +109,10 @@ void SimCanopenLink::cycle() {
     }
     if (const rt::Fault* f = faults_->active(rt::FaultType::kTpdoMissing, t)) {
       if (f->joint < network_.size()) network_.drive(f->joint).drop_tpdos(true);
+    }
+    // A dead actuator: the drive's motor delivers nothing from the SYNC at or after the fault.
+    if (const rt::Fault* f = faults_->active(rt::FaultType::kDeadActuator, t)) {
+      if (f->joint < network_.size()) network_.drive(f->joint).set_dead_motor(true);
     }
     // An external torque on the joint (a collision), which no drive reports, as on SimHardware.
     if (const rt::Fault* f = faults_->active(rt::FaultType::kExternalTorque, t)) {

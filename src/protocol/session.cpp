@@ -58,14 +58,17 @@ void validate(const SessionConfig& c) {
                                   " does not have (use --bus sim)");
     }
     if (c.bus.empty()) throw std::invalid_argument("session: bus is empty (sim, or an interface such as can0)");
-    // SimHardware's sensor faults that the simulated drives do not model: refused, not ignored.
+    // SimHardware's sensor faults that the simulated drives cannot have: refused, not ignored. A count
+    // cannot be NaN, the velocity is not on the bus (CanopenHardware differences the counts), and the
+    // bus's own timeouts are master_silent and tpdo_missing.
     for (const std::string& f : c.faults) {
       const std::string type = f.substr(0, f.find('@'));
-      for (const char* sim_only : {"nan_encoder", "encoder_jump", "velocity_spike", "dead_actuator", "read_timeout"}) {
+      for (const char* sim_only : {"nan_encoder", "velocity_spike", "read_timeout"}) {
         if (type == sim_only) {
           throw std::invalid_argument("session: fault " + type + " acts on SimHardware only; over canopen the "
-                                      "simulated drives take frozen_encoder, external_torque, drive_fault, "
-                                      "heartbeat_stop, tpdo_missing, sdo_abort, master_silent");
+                                      "simulated drives take frozen_encoder, encoder_jump, dead_actuator, "
+                                      "external_torque, drive_fault, heartbeat_stop, tpdo_missing, sdo_abort, "
+                                      "master_silent");
         }
       }
     }

@@ -209,6 +209,39 @@ TEST(CanopenFaults, DriveFaultIsReportedAsEmcyAndStopsTheTorque) {
   EXPECT_EQ(l.net.drive(1).last_emcy(), 0x0000);  // the drive's error reset
 }
 
+TEST(CanopenFaults, ADeadMotorAppliesNoTorqueAndReportsNoneWithoutAFault) {
+  Loop l;
+  ASSERT_TRUE(l.boot());
+  ASSERT_TRUE(l.enable());
+  l.master.set_torque(2, -250);
+  for (int k = 0; k < 5; ++k) l.tick();
+  EXPECT_EQ(l.net.drive(2).applied_torque(), -250);
+  EXPECT_EQ(l.master.feedback(2).torque, -250);
+  l.net.drive(2).set_dead_motor(true);
+  l.tick();  // the SYNC of this cycle: no current
+  EXPECT_EQ(l.net.drive(2).applied_torque(), 0);
+  l.tick();  // its TPDO: 0x6077 reads 0
+  EXPECT_EQ(l.master.feedback(2).torque, 0);
+  // The dictionary says the same, over SDO's own path.
+  std::uint8_t buf[4] = {};
+  std::size_t size = 0;
+  ASSERT_EQ(l.net.drive(2).sdo_read(0x6077, 0, buf, sizeof buf, size), 0u);
+  EXPECT_EQ(size, 2u);
+  EXPECT_EQ(static_cast<std::int16_t>(buf[0] | (buf[1] << 8)), 0);
+  // The drive does not know: still operation enabled, no EMCY, no master fault; the others run.
+  EXPECT_EQ(l.net.drive(2).power_state(), PowerState::kOperationEnabled);
+  EXPECT_EQ(l.master.feedback(2).state, PowerState::kOperationEnabled);
+  EXPECT_EQ(l.net.drive(2).last_emcy(), 0x0000);
+  EXPECT_EQ(l.master.fault().cause, FaultCause::kNone) << l.master.describe();
+  l.master.set_torque(1, 120);
+  l.tick();
+  EXPECT_EQ(l.net.drive(1).applied_torque(), 120);
+  // Repaired, the target torque acts again at the next SYNC.
+  l.net.drive(2).set_dead_motor(false);
+  l.tick();
+  EXPECT_EQ(l.net.drive(2).applied_torque(), -250);
+}
+
 TEST(CanopenFaults, LostHeartbeatIsNamedWithTheNode) {
   Loop l;
   ASSERT_TRUE(l.boot());

@@ -18,7 +18,7 @@
 //   - TPDOs sent at each n-th SYNC of their transmission type, with the feedback the owner set.
 // The physics is the owner's: set_feedback() before a SYNC, applied_torque() after it.
 // Faults for tests: fault() (EMCY and the fault state), stop_heartbeat(), drop_tpdos(),
-// abort_write().
+// abort_write(), set_dead_motor().
 
 #include <array>
 #include <cstdint>
@@ -69,6 +69,10 @@ class SimDrive final : public SdoTarget {
   void fault(double now, std::uint16_t emcy_code, FrameBatch& out);
   void stop_heartbeat() { heartbeat_stopped_ = true; }
   void drop_tpdos(bool drop) { drop_tpdos_ = drop; }
+  // A dead motor (an open winding, a broken motor cable): no current flows, so the drive applies
+  // no torque and its torque actual 0x6077, measured from the current, reads 0, while its state
+  // machine still reports operation enabled. The drive sends no EMCY: it does not know.
+  void set_dead_motor(bool dead) { dead_motor_ = dead; }
   // The next SDO write to index:sub is aborted with code.
   void abort_write(std::uint16_t index, std::uint8_t sub, std::uint32_t code);
 
@@ -135,6 +139,7 @@ class SimDrive final : public SdoTarget {
   std::array<std::int16_t, 2> analogue_{};
   bool heartbeat_stopped_ = false;
   bool drop_tpdos_ = false;
+  bool dead_motor_ = false;
   std::uint16_t abort_index_ = 0;
   std::uint8_t abort_sub_ = 0;
   std::uint32_t abort_code_ = 0;

@@ -12,6 +12,10 @@
 // During start-up (idle) the bus clock runs and the plant stands still (the drives are off).
 // Faults: drive_fault, heartbeat_stop, tpdo_missing at their times, on their joint's drive;
 // sdo_abort makes that drive abort the write of 0x6060 (modes of operation) with 0x08000022.
+// Sensor and actuator faults on the drives: frozen_encoder (the position actual held),
+// encoder_jump (the position actual jumps by rt::kJump once and keeps the offset), dead_actuator
+// (the drive's motor dead from the fault on: SimDrive::set_dead_motor), external_torque (on the
+// plant, which no drive reports).
 
 #include <vector>
 
@@ -64,6 +68,9 @@ class SimCanopenLink final : public CanopenLink {
   // velocity actual 0x606C is not on the bus: CanopenHardware differences the same counts).
   bool frozen_ = false;
   std::int32_t frozen_counts_ = 0;
+  // encoder_jump: the offset added to the joint's position actual from the fault on [counts].
+  int jump_joint_ = -1;
+  double jump_counts_ = 0;
   bool has_tracker_ = false;
   rt::ElbowSensor tracker_;
 };
