@@ -4,9 +4,9 @@
 // and of its own models around it (cuffs, girdle, sensors); and the time of the virtual subject's
 // torque() at one call in kSampleEvery.
 // A WorkTally's counters are plain members, bumped in the real-time path (no atomic, no lock, no
-// allocation; a sample reads CLOCK_MONOTONIC twice, a vDSO call); its destructor adds them once to
-// the process totals, which work_totals() reads. Owners: each Plant (its steps), and SimHardware
-// and the free-arm session (the subject's calls).
+// allocation; a timed call reads CLOCK_MONOTONIC twice and a timed step five times, a vDSO call
+// each); its destructor adds them once to the process totals, which work_totals() reads. Owners:
+// each Plant (its steps), and SimHardware and the free-arm session (the subject's calls).
 
 #include <array>
 #include <cstdint>
@@ -80,7 +80,8 @@ class WorkTally {
   }
   long steps() const { return steps_; }
 
- static std::int64_t now_ns() {
+  // CLOCK_MONOTONIC [ns].
+  static std::int64_t now_ns() {
     timespec ts{};
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
