@@ -91,46 +91,52 @@ TEST(CanopenSensorFaults, AnExternalTorqueTripsTheResidualOverTheBus) {
   ::testing::Test::RecordProperty("delay_s", std::to_string(trip->t - 0.5));
 }
 
+// One fault over the bus and on SimHardware: the first trip of each, which must be the same cause
+// on the same joint, ending in the same state; the delays from the fault are recorded.
+struct BothBackends {
+  protocol::SessionResult bus, sim;
+  const safety::SafetyEvent* on_bus = nullptr;
+  const safety::SafetyEvent* on_sim = nullptr;
+};
+
+BothBackends trip_on_both(const std::string& fault, double at, Cause cause, int joint) {
+  BothBackends r{protocol::Session(able("canopen", fault, 1.0)).run(), protocol::Session(able("sim", fault, 1.0)).run()};
+  r.on_bus = first_trip(r.bus);
+  r.on_sim = first_trip(r.sim);
+  if (!r.on_bus || !r.on_sim) {
+    ADD_FAILURE() << fault << " went undetected " << (r.on_bus ? "on SimHardware" : "over the bus");
+    return r;
+  }
+  EXPECT_EQ(r.on_bus->cause, cause) << safety::to_string(r.on_bus->cause);
+  EXPECT_EQ(r.on_sim->cause, cause) << safety::to_string(r.on_sim->cause);
+  EXPECT_EQ(r.on_bus->joint, joint);
+  EXPECT_EQ(r.bus.final_state, r.sim.final_state);
+  ::testing::Test::RecordProperty("delay_bus_s", std::to_string(r.on_bus->t - at));
+  ::testing::Test::RecordProperty("delay_sim_s", std::to_string(r.on_sim->t - at));
+  return r;
+}
+
 TEST(CanopenSensorFaults, AnEncoderJumpOverTheBusStopsAsOnSimHardware) {
-  const protocol::SessionResult bus = protocol::Session(able("canopen", "encoder_jump@0.5:2", 1.0)).run();
-  const protocol::SessionResult sim = protocol::Session(able("sim", "encoder_jump@0.5:2", 1.0)).run();
-  const safety::SafetyEvent* b = first_trip(bus);
-  const safety::SafetyEvent* s = first_trip(sim);
-  ASSERT_NE(b, nullptr) << "the encoder jump went undetected over the bus";
-  ASSERT_NE(s, nullptr);
-  EXPECT_EQ(b->cause, Cause::kEncoderJump) << safety::to_string(b->cause);
-  EXPECT_EQ(b->joint, 2);
-  EXPECT_EQ(b->cause, s->cause);
-  EXPECT_EQ(bus.final_state, sim.final_state);
+  const BothBackends r = trip_on_both("encoder_jump@0.5:2", 0.5, Cause::kEncoderJump, 2);
+  ASSERT_TRUE(r.on_bus && r.on_sim);
   // The drives' feedback reaches the controller one SYNC (1 ms) later than SimHardware's.
-  EXPECT_GE(b->t, s->t);
-  EXPECT_LE(b->t - s->t, 2e-3 + 1e-9);
+  EXPECT_GE(r.on_bus->t, r.on_sim->t);
+  EXPECT_LE(r.on_bus->t - r.on_sim->t, 2e-3 + 1e-9);
   // The position actual jumped by kJump (0.5 rad) between two samples, to the count.
   double largest = 0;
-  for (size_t k = 1; k < bus.log.size(); ++k) {
-    largest = std::max(largest, std::abs(bus.log[k].q[2] - bus.log[k - 1].q[2]));
+  for (size_t k = 1; k < r.bus.log.size(); ++k) {
+    largest = std::max(largest, std::abs(r.bus.log[k].q[2] - r.bus.log[k - 1].q[2]));
   }
   EXPECT_NEAR(largest, rt::kJump, 0.01);
-  ::testing::Test::RecordProperty("delay_bus_s", std::to_string(b->t - 0.5));
-  ::testing::Test::RecordProperty("delay_sim_s", std::to_string(s->t - 0.5));
 }
 
 TEST(CanopenSensorFaults, ADeadActuatorOverTheBusFaultsAsOnSimHardware) {
-  const protocol::SessionResult bus = protocol::Session(able("canopen", "dead_actuator@0.3:1", 1.0)).run();
-  const protocol::SessionResult sim = protocol::Session(able("sim", "dead_actuator@0.3:1", 1.0)).run();
-  const safety::SafetyEvent* b = first_trip(bus);
-  const safety::SafetyEvent* s = first_trip(sim);
-  ASSERT_NE(b, nullptr) << "the dead actuator went undetected over the bus";
-  ASSERT_NE(s, nullptr);
   // The drive reports no torque (its torque actual, 0x6077) while the law commands some: the
   // supervisor's actuator_fault, as on SimHardware (docs/safety.md: 20-21 ms there).
-  EXPECT_EQ(b->cause, Cause::kActuatorFault) << safety::to_string(b->cause);
-  EXPECT_EQ(b->joint, 1);
-  EXPECT_EQ(b->cause, s->cause);
-  EXPECT_EQ(bus.final_state, sim.final_state);
-  EXPECT_NEAR(b->t - 0.3, s->t - 0.3, 3e-3);
-  ::testing::Test::RecordProperty("delay_bus_s", std::to_string(b->t - 0.3));
-  ::testing::Test::RecordProperty("delay_sim_s", std::to_string(s->t - 0.3));
+  const BothBackends r = trip_on_both("dead_actuator@0.3:1", 0.3, Cause::kActuatorFault, 1);
+  ASSERT_TRUE(r.on_bus && r.on_sim);
+  EXPECT_EQ(r.bus.final_state, SafetyState::kFault);
+  EXPECT_NEAR(r.on_bus->t, r.on_sim->t, 3e-3);
 }
 
 TEST(CanopenSensorFaults, SimHardwareOnlySensorFaultsAreRefusedNotIgnored) {
