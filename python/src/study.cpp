@@ -209,7 +209,8 @@ class StudyReader {
 };
 
 py::dict run_study(const std::string& name, const std::string& config, const std::string& db,
-                   int workers, int subjects, int repetitions, bool extensions, bool progress) {
+                   int workers, int subjects, int repetitions, bool extensions, bool progress,
+                   const std::string& hardware, const std::string& bus, const std::string& bus_effects) {
   if (!(subjects >= 0 && subjects <= 100)) {
     throw std::invalid_argument("subjects: " + std::to_string(subjects) + " is outside [1, 100]");
   }
@@ -228,6 +229,9 @@ py::dict run_study(const std::string& name, const std::string& config, const std
   o.extensions = extensions;
   o.progress = progress;
   o.software_version = ARMREHAB_VERSION;
+  o.hardware.hardware = hardware;
+  o.hardware.bus = bus;
+  o.hardware.bus_effects = bus_effects;
   report::StudyRunResult r;
   {
     py::gil_scoped_release release;
@@ -272,7 +276,8 @@ void bind_study(py::module_& m) {
   m.def("_study_names", &report::study_names);
   m.def("_run_study", &run_study, py::arg("name"), py::arg("config") = "", py::arg("db") = "",
         py::arg("workers") = 0, py::arg("subjects") = 0, py::arg("repetitions") = 0,
-        py::arg("extensions") = false, py::arg("progress") = true);
+        py::arg("extensions") = false, py::arg("progress") = true, py::arg("hardware") = "sim",
+        py::arg("bus") = "sim", py::arg("bus_effects") = "");
 }
 
 }  // namespace armrehab::python

@@ -1,5 +1,6 @@
 #include "armrehab/report/study_run.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -33,11 +34,14 @@ Run run_jobs_into_store(const StudyRunOptions& o, const std::string& name,
   r.store = std::make_unique<store::StudyStore>(r.result.db);
   r.store->set_meta("description", description);
   for (const auto& [metric, unit] : units) r.store->set_meta("metric_unit." + metric, unit);
-  store::StudySink sink(*r.store, {name, config_yaml, o.software_version, subjects});
+  store::StudySink sink(*r.store, {name, config_yaml, o.software_version, subjects, protocol::identity(o.hardware)});
   protocol::RunnerOptions ro;
   ro.workers = o.workers;
   ro.progress = o.progress;
   r.result.run = protocol::run_jobs(jobs, fn, sink, ro);
+  // The wall time of every run into this store, for the report's facts (as `armrehab study`).
+  const double before = std::atof(r.store->meta("wall_time_s").value_or("0").c_str());
+  r.store->set_meta("wall_time_s", std::to_string(before + r.result.run.wall_s));
   return r;
 }
 
@@ -48,7 +52,8 @@ StudyRunResult finish(Run& r, const std::vector<protocol::ClaimCheck>& checks) {
 }
 
 StudyRunResult interaction(const StudyRunOptions& o) {
-  const protocol::InteractionStudy study = protocol::load_interaction_study(o.config, o.subjects);
+  protocol::InteractionStudy study = protocol::load_interaction_study(o.config, o.subjects);
+  protocol::set_hardware(study, o.hardware);
   Run r = run_jobs_into_store(o, study.name, study.description, study.config_yaml, study.subjects,
                               protocol::interaction_jobs(study), protocol::interaction_job(study),
                               protocol::interaction_metric_units());
@@ -58,7 +63,8 @@ StudyRunResult interaction(const StudyRunOptions& o) {
 StudyRunResult aan(const StudyRunOptions& o) {
   std::vector<std::string> strategies;
   if (o.extensions) strategies = {"EEB", "JBJ", "SJB", "SJB_PJ", "BLEND"};
-  const protocol::AanStudy study = protocol::load_aan_study(o.config, o.subjects, strategies);
+  protocol::AanStudy study = protocol::load_aan_study(o.config, o.subjects, strategies);
+  protocol::set_hardware(study, o.hardware);
   Run r = run_jobs_into_store(o, study.name, study.description, study.config_yaml, study.subjects,
                               protocol::aan_jobs(study), protocol::aan_job(study),
                               protocol::aan_metric_units());
@@ -66,8 +72,8 @@ StudyRunResult aan(const StudyRunOptions& o) {
 }
 
 StudyRunResult transparency(const StudyRunOptions& o) {
-  const protocol::TransparencyStudy study =
-      protocol::load_transparency_study(o.config, o.subjects, o.repetitions);
+  protocol::TransparencyStudy study = protocol::load_transparency_study(o.config, o.subjects, o.repetitions);
+  protocol::set_hardware(study, o.hardware);
   Run r = run_jobs_into_store(o, study.name, study.description, study.config_yaml, study.subjects,
                               protocol::transparency_jobs(study), protocol::transparency_job(study),
                               protocol::transparency_metric_units());
@@ -75,7 +81,8 @@ StudyRunResult transparency(const StudyRunOptions& o) {
 }
 
 StudyRunResult arm_support(const StudyRunOptions& o) {
-  const protocol::ArmSupportStudy study = protocol::load_arm_support_study(o.config, o.subjects);
+  protocol::ArmSupportStudy study = protocol::load_arm_support_study(o.config, o.subjects);
+  protocol::set_hardware(study, o.hardware);
   Run r = run_jobs_into_store(o, study.name, study.description, study.config_yaml, study.subjects,
                               protocol::arm_support_jobs(study), protocol::arm_support_job(study),
                               protocol::arm_support_metric_units());

@@ -50,6 +50,35 @@ def test_run_study_equals_cli(stores):
     np.testing.assert_array_equal(a[metric_columns].to_numpy(), b[metric_columns].to_numpy())
 
 
+def test_run_study_over_canopen_equals_cli_and_keeps_its_hardware(stores, cli):
+    d, _, _ = stores
+    cli("study", "interaction", "--config", d / "tiny.yaml", "--db", d / "cli_can.db", "--quiet",
+        "--hardware", "canopen", "--bus", "sim")
+    py = armrehab.run_study("interaction", config=d / "tiny.yaml", db=d / "py_can.db", workers=2,
+                            progress=False, hardware="canopen", bus="sim")
+    assert py["trials_done"] == 4 and not py["errors"]
+
+    def metrics(path):
+        t = armrehab.Study(path).trials().sort_values(["session_id", "idx"])
+        cols = [c for c in t.columns if c not in ("id", "session_id", "phase", "condition", "idx",
+                                                  "t_start", "t_end", "status")]
+        return t[cols].to_numpy()
+
+    # The same trials as the command line over the bus, bit for bit, and not those of SimHardware:
+    # the drives see the joints one SYNC late and quantise the torque.
+    np.testing.assert_array_equal(metrics(d / "py_can.db"), metrics(d / "cli_can.db"))
+    assert not np.array_equal(metrics(d / "py_can.db"), metrics(d / "py.db"))
+    s = armrehab.Study(d / "py_can.db")
+    assert s.meta("hardware") == armrehab.Study(d / "cli_can.db").meta("hardware") == "canopen, bus sim"
+    assert float(s.meta("wall_time_s")) > 0
+    # The store is resumed only on the hardware it was run on, in one line that says so.
+    with pytest.raises(Exception, match="holds sessions run on hardware canopen, bus sim; this run is on sim"):
+        armrehab.run_study("interaction", config=d / "tiny.yaml", db=d / "py_can.db", progress=False)
+    with pytest.raises(Exception, match="hardware"):
+        armrehab.run_study("interaction", config=d / "tiny.yaml", db=d / "bad_hw.db", progress=False,
+                           hardware="ethercat")
+
+
 def test_rerun_resumes_without_new_trials(stores):
     d, _, _ = stores
     again = armrehab.run_study("interaction", config=d / "tiny.yaml", db=d / "py.db", progress=False)

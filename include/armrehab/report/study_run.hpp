@@ -10,6 +10,7 @@
 #include "armrehab/protocol/arm_support_study.hpp"
 #include "armrehab/protocol/interaction_study.hpp"
 #include "armrehab/protocol/runner.hpp"
+#include "armrehab/protocol/study_hardware.hpp"
 #include "armrehab/store/study_store.hpp"
 
 namespace armrehab::report {
@@ -23,6 +24,9 @@ struct StudyRunOptions {
   bool extensions = false;  // aan: also the extensions SJB_PJ and BLEND
   bool progress = true;     // progress lines on stderr
   std::string software_version = "unknown";
+  // Every session's hardware (`--hardware`, `--bus`, `--bus-effects`; docs/canopen.md): validated
+  // and recorded as the CLI does, so a store is resumed only with the same.
+  protocol::StudyHardware hardware;
 };
 
 struct StudyRunResult {
