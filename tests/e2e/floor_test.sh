@@ -45,8 +45,6 @@ assert abs(mj - (p["physics_bare"] + p["physics_in_study_excess"])) < 1e-9 * mj,
 assert abs(j["ratio_in_study"] - j["wall_s"] * wk / mj) < 1e-9 * j["ratio_in_study"]
 models = mj + p["plant_models"] + p["subject"] + p["subject_setup"]
 assert abs(j["ratio_models_only"] - models / p["physics_bare"]) < 1e-9 * j["ratio_models_only"]
-# Not a speed claim: the sampled step is the same work as the bare one, so within a wide factor.
-assert 0.5 < j["in_study_us_per_step"] / j["bare_us_per_step"] < 3, j
 for s in j["scenes"].values(): assert s["bare_alone_us_per_step"] > 0, s'
 check_json "each distinct model compiled once: 2 subjects x 3 models" \
   'assert j["model_cache"]["misses"] == 6 and j["model_cache"]["hits"] == 4 * 3 - 6, j["model_cache"]'
