@@ -13,29 +13,26 @@
 #include "armrehab/protocol/subjects.hpp"
 #include "armrehab/protocol/sweep.hpp"
 #include "armrehab/protocol/study_hardware.hpp"
+#include "armrehab/report/study_loader.hpp"
 #include "armrehab/store/study_store.hpp"
 
 namespace armrehab::report {
 
 // One point's study, as `armrehab study NAME --config POINT.yaml` would run it.
-struct PointStudy {
-  std::string name, description, config_yaml;
-  std::vector<protocol::SubjectSpec> subjects;
-  std::vector<protocol::Job> jobs;
-  protocol::JobFunction fn;
-  std::map<std::string, std::string> units;  // metric units, for the store's meta
-  bool signals_for_claims = false;           // the claims read the trials' signals
-  // The study's claims from a store holding this point's sessions only (untagged).
-  std::function<std::vector<protocol::ClaimCheck>(const store::StudyStore&)> claims;
-};
+using PointStudy = LoadedStudy;
 
 // Loads the point's study from config_path (the point's configuration, written by the caller) with
-// its special parameters applied. The study's loader checks every value's range and throws
-// std::invalid_argument naming the key; the caller adds the point. Every session runs on hardware
-// (protocol::set_hardware: the point's recorded configuration says which).
-PointStudy load_point_study(const std::string& study, const std::string& config_path,
-                            const std::map<std::string, std::string>& special,
-                            const protocol::StudyHardware& hardware = {});
+// its special parameters applied (load_study). The study's loader checks every value's range and
+// throws std::invalid_argument naming the key; the caller adds the point. Every session runs on
+// hardware (protocol::set_hardware: the point's recorded configuration says which).
+inline PointStudy load_point_study(const std::string& study, const std::string& config_path,
+                                   const std::map<std::string, std::string>& special,
+                                   const protocol::StudyHardware& hardware = {}) {
+  StudyLoadOptions o;
+  o.special = special;
+  o.hardware = hardware;
+  return load_study(study, config_path, o);
+}
 
 // The claims of one point from the sweep store: its sessions copied (tag stripped) into a store in
 // memory, then checked by the study's own claims code.
