@@ -350,20 +350,12 @@ void study_force_field(const StudyOptions& o, double trials_scale, bool sensitiv
   const StudyRun r = run_study(o, study.name, study.description, study.config_yaml, study.subjects,
                                protocol::force_field_jobs(study), protocol::force_field_job(study),
                                protocol::force_field_metric_units());
-  std::map<std::int64_t, std::string> names;
-  for (const auto& s : r.store->subjects()) names[s.id] = s.name;
-  std::vector<protocol::ForceFieldRecord> records;
+  const std::vector<protocol::ForceFieldRecord> records = report::force_field_records(*r.store);
   nlohmann::json trials = nlohmann::json::array();
-  for (const auto& session : r.store->sessions()) {
-    for (const auto& t : r.store->trials(session.id)) {
-      if (t.status != store::TrialStatus::kComplete) continue;
-      const protocol::ForceFieldRecord rec =
-          protocol::force_field_record(names[session.subject_id], session.condition, t.phase, t.index, t.metrics);
-      records.push_back(rec);
-      trials.push_back({{"subject", rec.subject}, {"condition", rec.condition}, {"index", rec.index},
-                        {"phase", rec.phase}, {"perp_error_mm", number_or_null(rec.perp_error * 1e3)},
-                        {"adaptation_index", number_or_null(rec.adaptation_index)}});
-    }
+  for (const protocol::ForceFieldRecord& rec : records) {
+    trials.push_back({{"subject", rec.subject}, {"condition", rec.condition}, {"index", rec.index},
+                      {"phase", rec.phase}, {"perp_error_mm", number_or_null(rec.perp_error * 1e3)},
+                      {"adaptation_index", number_or_null(rec.adaptation_index)}});
   }
   nlohmann::json out;
   out["trials"] = trials;

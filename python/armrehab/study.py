@@ -62,10 +62,13 @@ class Study:
 
 
 def run_study(name, config=None, db=None, workers=0, subjects=0, repetitions=0,
-              extensions=False, progress=True, hardware="sim", bus="sim", bus_effects=""):
-    """Runs the study `name` (interaction, aan, transparency, arm_support) as `armrehab study`:
-    into db (default out/<study>.db), resuming what it holds, with progress on stderr. config is
-    a study YAML path (None: the built-in one). hardware, bus and bus_effects are the CLI's
+              extensions=False, progress=True, hardware="sim", bus="sim", bus_effects="",
+              trials_scale=1.0):
+    """Runs the study `name` (interaction, aan, transparency, arm_support, force_field,
+    workspace_load) as `armrehab study`: into db (default out/<study>.db), resuming what it holds,
+    with progress on stderr. config is a study YAML path (None: the built-in one). repetitions is
+    transparency's per target, extensions AAN's SJB_PJ and BLEND, trials_scale force_field's
+    shortening of every phase, in (0, 1]. hardware, bus and bus_effects are the CLI's
     --hardware (sim, or canopen: CiA 402 drives over the simulated bus), --bus and --bus-effects
     (docs/canopen.md); a store is resumed only on the same hardware. Returns a dict: study, db,
     trials_total, trials_done, trials_skipped, interrupted, wall_s, errors, claims. The GIL is
@@ -73,4 +76,4 @@ def run_study(name, config=None, db=None, workers=0, subjects=0, repetitions=0,
     return _armrehab._run_study(name, "" if config is None else str(config),
                                 "" if db is None else str(db), int(workers), int(subjects),
                                 int(repetitions), bool(extensions), bool(progress), str(hardware),
-                                str(bus), str(bus_effects))
+                                str(bus), str(bus_effects), float(trials_scale))

@@ -210,7 +210,8 @@ class StudyReader {
 
 py::dict run_study(const std::string& name, const std::string& config, const std::string& db,
                    int workers, int subjects, int repetitions, bool extensions, bool progress,
-                   const std::string& hardware, const std::string& bus, const std::string& bus_effects) {
+                   const std::string& hardware, const std::string& bus, const std::string& bus_effects,
+                   double trials_scale) {
   if (!(subjects >= 0 && subjects <= 100)) {
     throw std::invalid_argument("subjects: " + std::to_string(subjects) + " is outside [1, 100]");
   }
@@ -227,6 +228,7 @@ py::dict run_study(const std::string& name, const std::string& config, const std
   o.subjects = subjects;
   o.repetitions = repetitions;
   o.extensions = extensions;
+  o.trials_scale = trials_scale;
   o.progress = progress;
   o.software_version = ARMREHAB_VERSION;
   o.hardware.hardware = hardware;
@@ -277,7 +279,7 @@ void bind_study(py::module_& m) {
   m.def("_run_study", &run_study, py::arg("name"), py::arg("config") = "", py::arg("db") = "",
         py::arg("workers") = 0, py::arg("subjects") = 0, py::arg("repetitions") = 0,
         py::arg("extensions") = false, py::arg("progress") = true, py::arg("hardware") = "sim",
-        py::arg("bus") = "sim", py::arg("bus_effects") = "");
+        py::arg("bus") = "sim", py::arg("bus_effects") = "", py::arg("trials_scale") = 1.0);
 }
 
 }  // namespace armrehab::python

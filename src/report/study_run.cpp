@@ -16,6 +16,7 @@ StudyRunResult run_study(const std::string& name, const StudyRunOptions& o) {
   lo.subjects = o.subjects;
   lo.repetitions = o.repetitions;
   lo.extensions = o.extensions;
+  lo.trials_scale = o.trials_scale;
   lo.hardware = o.hardware;
   const LoadedStudy study = load_study(name, o.config, lo);
   StudyRunResult result;
@@ -77,8 +78,23 @@ protocol::SupportMetrics arm_support_metrics(const store::StudyStore& store) {
   return m;
 }
 
+std::vector<protocol::ForceFieldRecord> force_field_records(const store::StudyStore& store) {
+  std::map<std::int64_t, std::string> names;
+  for (const auto& s : store.subjects()) names[s.id] = s.name;
+  std::vector<protocol::ForceFieldRecord> records;
+  for (const auto& session : store.sessions()) {
+    for (const auto& t : store.trials(session.id)) {
+      if (t.status != store::TrialStatus::kComplete) continue;
+      records.push_back(protocol::force_field_record(names[session.subject_id], session.condition, t.phase, t.index,
+                                                     t.metrics));
+    }
+  }
+  return records;
+}
+
 const std::vector<std::string>& study_names() {
-  static const std::vector<std::string> names = {"interaction", "aan", "transparency", "arm_support"};
+  static const std::vector<std::string> names = {"interaction",  "aan",         "transparency",
+                                                 "arm_support", "force_field", "workspace_load"};
   return names;
 }
 

@@ -79,6 +79,51 @@ def test_run_study_over_canopen_equals_cli_and_keeps_its_hardware(stores, cli):
                            hardware="ethercat")
 
 
+WORKSPACE_TINY = """study: workspace_load_py
+description: a tiny workspace-load study for the Python tests
+seed: 2
+cohorts: [healthy, severe]
+subjects_per_cohort: 1
+cohort_seed: 5
+supports: [1.0, 0.0]
+directions: 4
+reach: {start_deg: [30, 45, 0, 90], edge_fraction: 0.95, max_distance: 0.3, onset: 0.2, movement_time: 1.0, hold_time: 0.2}
+subject: {shoulder: rhythm, clavicle_length: 0.15, rhythm_scale: 1.0}
+"""
+
+
+def _trial_metrics(path):
+    t = armrehab.Study(path).trials().sort_values(["session_id", "idx"])
+    cols = [c for c in t.columns if c not in ("id", "session_id", "phase", "condition", "idx",
+                                              "t_start", "t_end", "status")]
+    return t[cols].to_numpy()
+
+
+@pytest.mark.parametrize("name,cli_name,cli_args,py_args", [
+    ("force_field", "force-field", ["--subjects", "1", "--trials-scale", "0.02"],
+     {"subjects": 1, "trials_scale": 0.02}),
+    ("workspace_load", "workspace-load", ["--config", "{ws}"], {"config": "{ws}"}),
+])
+def test_run_study_runs_every_study_as_the_cli(tmp_path, cli, name, cli_name, cli_args, py_args):
+    ws = tmp_path / "ws.yaml"
+    ws.write_text(WORKSPACE_TINY)
+    cli_args = [a.format(ws=ws) for a in cli_args]
+    py_args = {k: (v.format(ws=ws) if isinstance(v, str) else v) for k, v in py_args.items()}
+    cli("study", cli_name, *cli_args, "--db", tmp_path / "cli.db", "--quiet", "--json", tmp_path / "cli.json")
+    py = armrehab.run_study(name, db=tmp_path / "py.db", workers=2, progress=False, **py_args)
+    ref = json.loads((tmp_path / "cli.json").read_text())
+    assert py["trials_done"] == ref["run"]["trials_done"] > 0 and not py["errors"]
+    assert [(c["id"], c["value"], c["holds"]) for c in py["claims"]] == \
+        [(c["id"], c["value"], c["holds"]) for c in ref["claims"]]
+    np.testing.assert_array_equal(_trial_metrics(tmp_path / "py.db"), _trial_metrics(tmp_path / "cli.db"))
+    assert name in armrehab._armrehab._study_names()
+
+
+def test_run_study_refuses_a_trials_scale_outside_its_range(tmp_path):
+    with pytest.raises(ValueError, match=r"trials_scale: 1.5.* is outside \(0, 1\]"):
+        armrehab.run_study("force_field", db=tmp_path / "x.db", progress=False, trials_scale=1.5)
+
+
 def test_rerun_resumes_without_new_trials(stores):
     d, _, _ = stores
     again = armrehab.run_study("interaction", config=d / "tiny.yaml", db=d / "py.db", progress=False)

@@ -30,14 +30,15 @@ struct StudyLoadOptions {
   int subjects = 0;         // 0: the configuration's number
   int repetitions = 0;      // transparency: repetitions per target (0: the configuration's)
   bool extensions = false;  // aan: the configuration's strategies, then SJB_PJ and BLEND
+  double trials_scale = 1;  // force_field: every phase shortened to this fraction, in (0, 1]
   // A sweep point's special parameters: subjects.cohort (aan: a patient cohort, as many as the
   // configuration's subjects, under the configuration's study name).
   std::map<std::string, std::string> special;
   protocol::StudyHardware hardware;  // every session's (protocol::set_hardware)
 };
 
-// Loads the study `study` (interaction, aan, transparency, arm_support; arm-support too) from
-// config_path (empty: the built-in one). The study's loader checks every value's range and throws
+// Loads the study `study` (interaction, aan, transparency, arm_support, force_field,
+// workspace_load; with hyphens too) from config_path (empty: the built-in one). The study's loader checks every value's range and throws
 // std::invalid_argument naming the key, as it does an unknown study.
 LoadedStudy load_study(const std::string& study, const std::string& config_path, const StudyLoadOptions& options);
 

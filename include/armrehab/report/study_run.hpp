@@ -8,6 +8,7 @@
 
 #include "armrehab/protocol/aan_study.hpp"
 #include "armrehab/protocol/arm_support_study.hpp"
+#include "armrehab/protocol/force_field_study.hpp"
 #include "armrehab/protocol/interaction_study.hpp"
 #include "armrehab/protocol/runner.hpp"
 #include "armrehab/protocol/study_hardware.hpp"
@@ -22,6 +23,7 @@ struct StudyRunOptions {
   int workers = 0;          // 0: the number of cores
   int repetitions = 0;      // transparency: repetitions per target (0: the configuration's)
   bool extensions = false;  // aan: also the extensions SJB_PJ and BLEND
+  double trials_scale = 1;  // force_field: every phase shortened to this fraction, in (0, 1]
   bool progress = true;     // progress lines on stderr
   std::string software_version = "unknown";
   // Every session's hardware (`--hardware`, `--bus`, `--bus-effects`; docs/canopen.md): validated
@@ -42,8 +44,11 @@ struct StudyRunResult {
 protocol::MetricsByCondition interaction_metrics(const store::StudyStore& store);
 protocol::TrialMetrics aan_metrics(const store::StudyStore& store, int trials);
 protocol::SupportMetrics arm_support_metrics(const store::StudyStore& store);
+// The force-field study's complete trials, in the store's order (session, then trial).
+std::vector<protocol::ForceFieldRecord> force_field_records(const store::StudyStore& store);
 
-// The study names: interaction, aan, transparency, arm_support (arm-support also accepted).
+// The study names: interaction, aan, transparency, arm_support, force_field, workspace_load
+// (arm-support, force-field and workspace-load also accepted).
 const std::vector<std::string>& study_names();
 
 // Runs the study (resuming a store that holds some of it) and replaces its claims. Throws
