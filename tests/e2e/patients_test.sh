@@ -53,18 +53,8 @@ printf 'body_mass: 70\nheight: 1.7\nspasticity: {mas: {abduction: 1, flexion: 1,
 expect_error "a negative reflex gain" subject describe --profile "$tmp/g.yaml"
 grep -q "reflex_gain = -1" "$tmp/err" && pass "the error names the gain" || fail "the error names the gain"
 
-cat >"$tmp/ws.yaml" <<'YAML'
-study: workspace_load_tiny
-description: a tiny workspace-load study for the end-to-end test
-seed: 2
-cohorts: [healthy, severe]
-subjects_per_cohort: 1
-cohort_seed: 5
-supports: [1.0, 0.0]
-directions: 4
-reach: {start_deg: [30, 45, 0, 90], edge_fraction: 0.95, max_distance: 0.3, onset: 0.2, movement_time: 1.0, hold_time: 0.2}
-subject: {shoulder: rhythm, clavicle_length: 0.15, rhythm_scale: 1.0}
-YAML
+# The tiny workspace-load study, shared with the Python tests.
+cp "$(dirname "$0")/../support/workspace_load_tiny.yaml" "$tmp/ws.yaml"
 db="$tmp/ws.db"
 expect_ok "study workspace-load, tiny" study workspace-load --config "$tmp/ws.yaml" --db "$db" --json "$tmp/ws.json" --quiet
 cp "$tmp/ws.json" "$tmp/out"

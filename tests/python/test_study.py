@@ -4,6 +4,7 @@ read-only with the same rows that SQLite itself holds."""
 import hashlib
 import json
 import math
+import pathlib
 import sqlite3
 
 import numpy as np
@@ -79,17 +80,8 @@ def test_run_study_over_canopen_equals_cli_and_keeps_its_hardware(stores, cli):
                            hardware="ethercat")
 
 
-WORKSPACE_TINY = """study: workspace_load_py
-description: a tiny workspace-load study for the Python tests
-seed: 2
-cohorts: [healthy, severe]
-subjects_per_cohort: 1
-cohort_seed: 5
-supports: [1.0, 0.0]
-directions: 4
-reach: {start_deg: [30, 45, 0, 90], edge_fraction: 0.95, max_distance: 0.3, onset: 0.2, movement_time: 1.0, hold_time: 0.2}
-subject: {shoulder: rhythm, clavicle_length: 0.15, rhythm_scale: 1.0}
-"""
+# The tiny workspace-load study, shared with tests/e2e/patients_test.sh.
+WORKSPACE_TINY = (pathlib.Path(__file__).resolve().parent.parent / "support" / "workspace_load_tiny.yaml").read_text()
 
 
 def _trial_metrics(path):
