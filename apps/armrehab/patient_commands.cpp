@@ -17,6 +17,7 @@
 #include "armrehab/store/study_sink.hpp"
 #include "armrehab/store/study_store.hpp"
 #include "commands.hpp"
+#include "study_runner.hpp"
 
 #ifndef ARMREHAB_VERSION
 #define ARMREHAB_VERSION "unknown"
@@ -104,39 +105,16 @@ void describe(const DescribeOptions& o) {
               p.profile.precision ? p.profile.movement_time_scale : 1.0);
 }
 
-struct WorkspaceOptions {
-  std::string config, db, json;
-  int subjects = 0, workers = 0;
-  bool quiet = false;
-  protocol::StudyHardware hardware;
-};
-
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-void study_workspace_load(const WorkspaceOptions& o) {
+void study_workspace_load(const StudyOptions& o) {
   protocol::WorkspaceLoadStudy study = protocol::load_workspace_load_study(o.config, o.subjects);
   protocol::set_hardware(study, o.hardware);
-  const std::string db = o.db.empty() ? "out/" + study.name + ".db" : o.db;
-  const auto dir = std::filesystem::path(db).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
-  store::StudyStore st(db);
-  st.set_meta("description", study.description);
-  for (const auto& [metric, unit] : protocol::workspace_load_metric_units()) st.set_meta("metric_unit." + metric, unit);
-  const std::vector<protocol::SubjectSpec> subjects = protocol::workspace_load_subjects(study);
-  store::StudySink sink(st, {study.name, study.config_yaml, ARMREHAB_VERSION, subjects, protocol::identity(o.hardware)});
-  protocol::RunnerOptions ro;
-  ro.workers = o.workers;
-  ro.progress = !o.quiet;
-  const protocol::RunReport run =
-      protocol::run_jobs(protocol::workspace_load_jobs(study), protocol::workspace_load_job(study), sink, ro);
-  for (const auto& e : run.errors) std::fprintf(stderr, "armrehab: job failed: %s\n", e.c_str());
-
-  const std::vector<protocol::WorkArea> areas = protocol::work_areas(report::workspace_load_points(st), study.directions);
-  const std::vector<store::Claim> claims = store::to_claims(protocol::workspace_load_claims(areas));
-  st.replace_claims(claims);
+  const StudyRun r = run_study(o, study.name, study.description, study.config_yaml,
+                               protocol::workspace_load_subjects(study), protocol::workspace_load_jobs(study),
+                               protocol::workspace_load_job(study), protocol::workspace_load_metric_units());
+  if (!r.store) return;  // an MPI worker rank: rank 0 has the results
+  const std::vector<protocol::WorkArea> areas =
+      protocol::work_areas(report::workspace_load_points(*r.store), study.directions);
   nlohmann::json out;
-  out["study"] = study.name;
-  out["db"] = db;
   out["areas"] = nlohmann::json::array();
   for (const auto& a : areas) {
     out["areas"].push_back({{"cohort", a.cohort}, {"support", a.support}, {"area_cm2_mean", number_or_null(a.mean_cm2)},
@@ -146,32 +124,12 @@ void study_workspace_load(const WorkspaceOptions& o) {
   const protocol::ShoulderMisalignment mis = protocol::workspace_load_misalignment(study);
   out["misalignment"] = {{"shoulder", model::to_string(study.shoulder.model)}, {"mean_mm", 1000 * mis.mean},
                          {"max_mm", 1000 * mis.max}, {"postures", mis.postures}};
-  st.set_meta("misalignment", out["misalignment"].dump());
-  out["run"] = {{"trials_total", run.trials_total}, {"trials_done", run.trials_done},
-                {"trials_skipped", run.trials_skipped}, {"interrupted", run.interrupted},
-                {"wall_s", run.wall_s}, {"errors", run.errors}};
-  out["claims"] = nlohmann::json::array();
-  for (const auto& c : claims) {
-    out["claims"].push_back({{"id", c.id}, {"statement", c.statement}, {"source", c.source}, {"value", c.value},
-                             {"holds", c.holds}});
-  }
-  if (!o.json.empty()) {
-    const auto jdir = std::filesystem::path(o.json).parent_path();
-    if (!jdir.empty()) std::filesystem::create_directories(jdir);
-    std::ofstream(o.json) << out.dump(2) << "\n";
-  }
+  r.store->set_meta("misalignment", out["misalignment"].dump());
   if (!o.quiet) {
-    std::printf("%s: %ld trials run, %ld already complete, %.1f s; results in %s\n", study.name.c_str(),
-                run.trials_done, run.trials_skipped, run.wall_s, db.c_str());
     std::printf("  %-9s %8s %12s %8s\n", "cohort", "support", "area [cm2]", "se");
     for (const auto& a : areas) std::printf("  %-9s %7.0f%% %12.1f %8.1f\n", a.cohort.c_str(), 100 * a.support, a.mean_cm2, a.se_cm2);
-    for (const auto& c : claims) {
-      std::printf("  [%s] %-18s %s\n      ours: %s   (%s)\n", c.holds ? "holds" : "FAILS", c.id.c_str(),
-                  c.statement.c_str(), c.value.c_str(), c.source.c_str());
-    }
   }
-  if (run.interrupted) throw std::runtime_error("interrupted; rerun the same command to resume");
-  if (!run.errors.empty()) throw std::runtime_error(std::to_string(run.errors.size()) + " job(s) failed");
+  finish_study(o, study.name, r, store::to_claims(protocol::workspace_load_claims(areas)), out);
 }
 
 }  // namespace
@@ -195,7 +153,7 @@ void register_patient_commands(CLI::App& app) {
 
   // study workspace-load, in the study group of study_run_commands.cpp (registered before).
   CLI::App* study = app.get_subcommand("study");
-  auto w = std::make_shared<WorkspaceOptions>();
+  auto w = std::make_shared<StudyOptions>();
   auto* ws = study->add_subcommand("workspace-load",
                                    "The work area against abduction loading on the EMU (studies/workspace_load.yaml)");
   ws->add_option("--config", w->config, "study YAML (default: the built-in one)");
@@ -204,6 +162,9 @@ void register_patient_commands(CLI::App& app) {
   ws->add_option("--subjects", w->subjects, "subjects per cohort (default: the configuration's)")->check(CLI::Range(1, 50));
   ws->add_option("--workers", w->workers, "worker threads (default: the number of cores)")->check(CLI::Range(0, 256));
   ws->add_flag("--quiet", w->quiet, "no progress and no summary on the terminal");
+  ws->add_option("--shard", w->shard, "K/N: run only every N-th job from the K-th (stores merged by `store merge`)");
+  ws->add_option("--shard-dir", w->shard_dir, "under mpirun: each node's first rank coordinates the node and writes "
+                                              "its own store here (merged by `store merge`)");
   add_hardware_options(ws, w->hardware);
   ws->callback([w] { study_workspace_load(*w); });
 }

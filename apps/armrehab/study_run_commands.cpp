@@ -24,7 +24,7 @@
 #include "armrehab/report/study_run.hpp"
 #include "armrehab/store/study_sink.hpp"
 #include "commands.hpp"
-#include "shards.hpp"
+#include "study_runner.hpp"
 
 #ifndef ARMREHAB_VERSION
 #define ARMREHAB_VERSION "unknown"
@@ -32,104 +32,6 @@
 
 namespace armrehab::app {
 namespace {
-
-struct StudyOptions {
-  std::string config;
-  std::string db;
-  std::string json;
-  int subjects = 0;
-  int workers = 0;
-  std::string shard;      // "K/N": only the jobs i with i % N == K - 1 (docs/cluster.md)
-  std::string shard_dir;  // under mpirun: one store per node here
-  bool quiet = false;
-  protocol::StudyHardware hardware;  // every session's (--hardware, --bus; docs/canopen.md)
-};
-
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-void prepare_db_dir(const std::string& db) {
-  const std::filesystem::path dir = std::filesystem::path(db).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
-}
-
-void print_claims(const std::vector<store::Claim>& claims) {
-  for (const auto& c : claims) {
-    std::printf("  [%s] %-14s %s\n      ours: %s   (%s)\n", c.holds ? "holds" : "FAILS", c.id.c_str(),
-                c.statement.c_str(), c.value.c_str(), c.source.c_str());
-  }
-}
-
-// What every study shares: the store, the sink, the runner, and the run's part of the summary.
-struct StudyRun {
-  std::string db;
-  std::unique_ptr<store::StudyStore> store;
-  protocol::RunReport run;
-};
-
-StudyRun run_study(const StudyOptions& o, const std::string& name, const std::string& description,
-                   const std::string& config_yaml, const std::vector<protocol::SubjectSpec>& subjects,
-                   const std::vector<protocol::Job>& all_jobs, const protocol::JobFunction& fn,
-                   const std::map<std::string, std::string>& units) {
-  StudyRun r;
-  r.db = o.db.empty() ? "out/" + name + ".db" : o.db;
-  const std::vector<protocol::Job> jobs = local_jobs(all_jobs, o.shard, o.shard_dir, name, o.json, r.db);
-  // Under mpirun (docs/cluster.md): rank 0 coordinates and owns the store, the others run jobs
-  // with --workers threads each (default 1) and return with no store.
-  const bool mpi = cluster::launched_by_mpi();
-  cluster::MpiRunOptions mo;
-  mo.threads = o.workers > 0 ? o.workers : 1;
-  mo.progress = !o.quiet;
-  if (mpi) cluster::require_worker_ranks();
-  if (mpi && cluster::mpi_world().rank != 0) {
-    cluster::run_jobs_mpi(jobs, fn, nullptr, mo);
-    return r;
-  }
-  prepare_db_dir(r.db);
-  r.store = std::make_unique<store::StudyStore>(r.db);
-  r.store->set_meta("description", description);
-  for (const auto& [metric, unit] : units) r.store->set_meta("metric_unit." + metric, unit);
-  store::StudySink sink(*r.store, {name, config_yaml, ARMREHAB_VERSION, subjects, protocol::identity(o.hardware)});
-  protocol::RunnerOptions ro;
-  ro.workers = o.workers;
-  ro.progress = !o.quiet;
-  r.run = mpi ? cluster::run_jobs_mpi(jobs, fn, &sink, mo).run : protocol::run_jobs(jobs, fn, sink, ro);
-  // The wall time of every run into this store, for the report's facts.
-  const double before = std::atof(r.store->meta("wall_time_s").value_or("0").c_str());
-  r.store->set_meta("wall_time_s", std::to_string(before + r.run.wall_s));
-  for (const auto& e : r.run.errors) std::fprintf(stderr, "armrehab: job failed: %s\n", e.c_str());
-  return r;
-}
-
-nlohmann::json claims_json(const std::vector<store::Claim>& claims) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const auto& c : claims) {
-    a.push_back({{"id", c.id}, {"statement", c.statement}, {"source", c.source}, {"value", c.value},
-                 {"holds", c.holds}});
-  }
-  return a;
-}
-
-void finish_study(const StudyOptions& o, const std::string& name, const StudyRun& r,
-                  const std::vector<store::Claim>& claims, nlohmann::json out) {
-  r.store->replace_claims(claims);
-  out["study"] = name;
-  out["db"] = r.db;
-  out["run"] = {{"trials_total", r.run.trials_total}, {"trials_done", r.run.trials_done},
-                {"trials_skipped", r.run.trials_skipped}, {"interrupted", r.run.interrupted},
-                {"wall_s", r.run.wall_s}, {"errors", r.run.errors}};
-  out["claims"] = claims_json(claims);
-  if (!o.json.empty()) {
-    prepare_db_dir(o.json);
-    std::ofstream(o.json) << out.dump(2) << "\n";
-  }
-  if (!o.quiet) {
-    std::printf("%s: %ld trials run, %ld already complete, %.1f s; results in %s\n", name.c_str(),
-                r.run.trials_done, r.run.trials_skipped, r.run.wall_s, r.db.c_str());
-    print_claims(claims);
-  }
-  if (r.run.interrupted) throw std::runtime_error("interrupted; rerun the same command to resume");
-  if (!r.run.errors.empty()) throw std::runtime_error(std::to_string(r.run.errors.size()) + " job(s) failed");
-}
 
 void study_interaction(const StudyOptions& o) {
   protocol::InteractionStudy study = protocol::load_interaction_study(o.config, o.subjects);

@@ -71,6 +71,17 @@ LAUNCHER="${mpi[*]} -np 3" STUDY=interaction DB="$dir/sbatch.db" ARMREHAB="$cli"
 read -r n dup h < <(digest "$dir/sbatch.db")
 check "scripts/cluster/study.sbatch under mpirun: bit-identical" test "$h" = "$h_ref"
 
+# Every study runs under mpirun, workspace-load too (it once ran the whole study on every rank).
+ws="$(dirname "$0")/../support/workspace_load_tiny.yaml"
+"$cli" study workspace-load --config "$ws" --db "$dir/ws_ref.db" --workers 2 --quiet
+read -r n_ws _ h_ws < <(digest "$dir/ws_ref.db")
+"${mpi[@]}" -np 3 "$cli" study workspace-load --config "$ws" --db "$dir/ws3.db" --quiet > "$dir/wsout" 2> "$dir/wserr"
+rc=$?
+check "mpirun -np 3 study workspace-load exits 0 ($rc)" test "$rc" = 0
+read -r n dup h < <(digest "$dir/ws3.db")
+check "mpirun -np 3 study workspace-load: $n_ws trials, none duplicated, bit-identical ($n, $dup)" \
+  test "$n" = "$n_ws" -a "$n" -gt 0 -a "$dup" = 0 -a "$h" = "$h_ws"
+
 # One rank: refused, one line.
 "${mpi[@]}" -np 1 "$cli" study interaction --config "$dir/small.yaml" --db "$dir/one.db" > "$dir/out1" 2> "$dir/err1"
 rc=$?
