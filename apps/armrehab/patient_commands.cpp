@@ -2,8 +2,6 @@
 // armrehab study workspace-load: the work area against abduction loading on the EMU.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -14,14 +12,10 @@
 #include "armrehab/protocol/patients.hpp"
 #include "armrehab/protocol/workspace_load_study.hpp"
 #include "armrehab/report/workspace_load_report.hpp"
-#include "armrehab/store/study_sink.hpp"
 #include "armrehab/store/study_store.hpp"
+#include "armrehab/store/study_sink.hpp"
 #include "commands.hpp"
 #include "study_runner.hpp"
-
-#ifndef ARMREHAB_VERSION
-#define ARMREHAB_VERSION "unknown"
-#endif
 
 namespace armrehab::app {
 namespace {

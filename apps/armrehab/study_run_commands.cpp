@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include "armrehab/analysis/descriptive.hpp"
-#include "armrehab/cluster/mpi_runner.hpp"
 #include "armrehab/protocol/aan_patients.hpp"
 #include "armrehab/protocol/aan_study.hpp"
 #include "armrehab/protocol/force_field_study.hpp"
@@ -25,10 +24,6 @@
 #include "armrehab/store/study_sink.hpp"
 #include "commands.hpp"
 #include "study_runner.hpp"
-
-#ifndef ARMREHAB_VERSION
-#define ARMREHAB_VERSION "unknown"
-#endif
 
 namespace armrehab::app {
 namespace {
