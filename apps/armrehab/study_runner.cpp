@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -51,16 +50,13 @@ StudyRun run_study(const StudyOptions& o, const std::string& name, const std::st
   }
   prepare_db_dir(r.db);
   r.store = std::make_unique<store::StudyStore>(r.db);
-  r.store->set_meta("description", description);
-  for (const auto& [metric, unit] : units) r.store->set_meta("metric_unit." + metric, unit);
+  store::describe_study(*r.store, description, units);
   store::StudySink sink(*r.store, {name, config_yaml, ARMREHAB_VERSION, subjects, protocol::identity(o.hardware)});
   protocol::RunnerOptions ro;
   ro.workers = o.workers;
   ro.progress = !o.quiet;
   r.run = mpi ? cluster::run_jobs_mpi(jobs, fn, &sink, mo).run : protocol::run_jobs(jobs, fn, sink, ro);
-  // The wall time of every run into this store, for the report's facts.
-  const double before = std::atof(r.store->meta("wall_time_s").value_or("0").c_str());
-  r.store->set_meta("wall_time_s", std::to_string(before + r.run.wall_s));
+  store::add_wall_time(*r.store, r.run.wall_s);
   for (const auto& e : r.run.errors) std::fprintf(stderr, "armrehab: job failed: %s\n", e.c_str());
   return r;
 }

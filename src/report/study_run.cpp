@@ -1,6 +1,5 @@
 #include "armrehab/report/study_run.hpp"
 
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -25,17 +24,14 @@ StudyRunResult run_study(const std::string& name, const StudyRunOptions& o) {
   const std::filesystem::path dir = std::filesystem::path(result.db).parent_path();
   if (!dir.empty()) std::filesystem::create_directories(dir);
   store::StudyStore store(result.db);
-  store.set_meta("description", study.description);
-  for (const auto& [metric, unit] : study.units) store.set_meta("metric_unit." + metric, unit);
+  store::describe_study(store, study.description, study.units);
   store::StudySink sink(store, {study.name, study.config_yaml, o.software_version, study.subjects,
                                 protocol::identity(o.hardware)});
   protocol::RunnerOptions ro;
   ro.workers = o.workers;
   ro.progress = o.progress;
   result.run = protocol::run_jobs(study.jobs, study.fn, sink, ro);
-  // The wall time of every run into this store, for the report's facts (as `armrehab study`).
-  const double before = std::atof(store.meta("wall_time_s").value_or("0").c_str());
-  store.set_meta("wall_time_s", std::to_string(before + result.run.wall_s));
+  store::add_wall_time(store, result.run.wall_s);
   result.claims = store::to_claims(study.claims(store));
   store.replace_claims(result.claims);
   return result;
@@ -79,16 +75,11 @@ protocol::SupportMetrics arm_support_metrics(const store::StudyStore& store) {
 }
 
 std::vector<protocol::ForceFieldRecord> force_field_records(const store::StudyStore& store) {
-  std::map<std::int64_t, std::string> names;
-  for (const auto& s : store.subjects()) names[s.id] = s.name;
   std::vector<protocol::ForceFieldRecord> records;
-  for (const auto& session : store.sessions()) {
-    for (const auto& t : store.trials(session.id)) {
-      if (t.status != store::TrialStatus::kComplete) continue;
-      records.push_back(protocol::force_field_record(names[session.subject_id], session.condition, t.phase, t.index,
-                                                     t.metrics));
-    }
-  }
+  store::for_each_complete_trial(store, [&](const std::string& subject, const store::SessionRecord& session,
+                                            const store::TrialRecord& t) {
+    records.push_back(protocol::force_field_record(subject, session.condition, t.phase, t.index, t.metrics));
+  });
   return records;
 }
 

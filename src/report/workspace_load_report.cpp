@@ -10,16 +10,13 @@
 namespace armrehab::report {
 
 std::vector<protocol::FarthestPoint> workspace_load_points(const store::StudyStore& st) {
-  std::map<std::int64_t, std::string> names;
-  for (const auto& s : st.subjects()) names[s.id] = s.name;
   std::vector<protocol::FarthestPoint> out;
-  for (const auto& session : st.sessions()) {
-    for (const auto& t : st.trials(session.id)) {
-      if (t.status != store::TrialStatus::kComplete || !t.metrics.count("far_x") || !t.metrics.count("support")) continue;
-      out.push_back({names[session.subject_id], t.metrics.at("support"), static_cast<int>(t.metrics.at("direction")),
-                     t.metrics.at("far_x"), t.metrics.at("far_y")});
-    }
-  }
+  store::for_each_complete_trial(st, [&](const std::string& subject, const store::SessionRecord&,
+                                         const store::TrialRecord& t) {
+    if (!t.metrics.count("far_x") || !t.metrics.count("support")) return;
+    out.push_back({subject, t.metrics.at("support"), static_cast<int>(t.metrics.at("direction")), t.metrics.at("far_x"),
+                   t.metrics.at("far_y")});
+  });
   return out;
 }
 

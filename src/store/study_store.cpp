@@ -6,6 +6,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <utility>
 
@@ -593,6 +594,17 @@ std::vector<Claim> StudyStore::claims() const {
     }
     return out;
   });
+}
+
+void describe_study(StudyStore& store, const std::string& description,
+                    const std::map<std::string, std::string>& units) {
+  store.set_meta("description", description);
+  for (const auto& [metric, unit] : units) store.set_meta("metric_unit." + metric, unit);
+}
+
+void add_wall_time(StudyStore& store, double seconds) {
+  const double before = std::atof(store.meta("wall_time_s").value_or("0").c_str());
+  store.set_meta("wall_time_s", std::to_string(before + seconds));
 }
 
 }  // namespace armrehab::store

@@ -154,4 +154,25 @@ class StudyStore {
   mutable std::mutex mutex_;  // serializes every call on db_
 };
 
+// What every study run writes to its store's meta: the study's description and its metrics'
+// units ("metric_unit.<metric>").
+void describe_study(StudyStore& store, const std::string& description,
+                    const std::map<std::string, std::string>& units);
+// Adds a run's wall time [s] to meta "wall_time_s", the sum over every run into the store (the
+// report's facts; store merge sums it over the shards).
+void add_wall_time(StudyStore& store, double seconds);
+
+// Calls fn(subject name, session, trial) for every complete trial, sessions and trials in the
+// store's order.
+template <class F>
+void for_each_complete_trial(const StudyStore& store, F&& fn) {
+  std::map<std::int64_t, std::string> names;
+  for (const auto& s : store.subjects()) names[s.id] = s.name;
+  for (const auto& session : store.sessions()) {
+    for (const auto& t : store.trials(session.id)) {
+      if (t.status == TrialStatus::kComplete) fn(names[session.subject_id], session, t);
+    }
+  }
+}
+
 }  // namespace armrehab::store
