@@ -28,11 +28,11 @@ p = j["profile_worker_s"]
 assert set(p) == {"physics_bare", "physics_in_study_excess", "plant_models", "subject", "subject_setup",
                   "compile", "store", "executive_and_rest", "idle"}, p
 # Measured entries are non-negative; the in-study excess is a difference of two measurements. The
-# plant and subject times are extrapolated from one step in 63, so the residual executive_and_rest
-# of a tiny run can fall below zero by at most those estimates.
+# MuJoCo, plant and subject times are extrapolated from one step in 63, so one timed step that the
+# machine preempts moves them, and with them the residual executive_and_rest, by 63 times its
+# delay: in a tiny run on a loaded machine the residual can have either sign, and is not checked.
 assert all(v >= 0 for k, v in p.items() if k not in ("idle", "executive_and_rest", "physics_in_study_excess")), p
 assert p["plant_models"] > 0, p
-assert p["executive_and_rest"] >= -(p["subject"] + p["plant_models"] + abs(p["physics_in_study_excess"])), p
 total = sum(p.values())
 assert abs(total - j["wall_s"] * j["workers"]) < 1e-6 * total + 1e-6, (total, j["wall_s"])'
 check_json "the bare step on as many threads as workers, and alone; the step timed in the study" '
